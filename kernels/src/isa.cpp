@@ -1,0 +1,137 @@
+#include "kdpack/isa.hpp"
+
+#include <cpuid.h>
+#include <cstdint>
+#include <cstdlib>
+#include <string>
+
+#include "kdpack/error.hpp"
+
+namespace kdpack {
+namespace {
+
+struct CpuFeatures {
+    bool sse42 = false, popcnt = false;
+    bool avx2 = false, fma = false, bmi1 = false, bmi2 = false, f16c = false;
+    bool avx512f = false, avx512dq = false, avx512bw = false, avx512vl = false, avx512cd = false;
+    bool os_avx = false;    // XCR0: XMM and YMM state enabled
+    bool os_avx512 = false; // XCR0: opmask and both ZMM halves enabled
+};
+
+std::uint64_t read_xcr0() {
+    std::uint32_t eax = 0, edx = 0;
+    // xgetbv with ecx = 0 reads XCR0; only valid when CPUID reports OSXSAVE.
+    __asm__ volatile("xgetbv" : "=a"(eax), "=d"(edx) : "c"(0));
+    return (std::uint64_t{edx} << 32) | eax;
+}
+
+CpuFeatures detect() {
+    CpuFeatures f;
+    unsigned a = 0, b = 0, c = 0, d = 0;
+    if (!__get_cpuid(1, &a, &b, &c, &d)) return f;
+    f.sse42 = c & bit_SSE4_2;
+    f.popcnt = c & bit_POPCNT;
+    f.fma = c & bit_FMA;
+    f.f16c = c & bit_F16C;
+    const bool osxsave = c & bit_OSXSAVE;
+    if (osxsave) {
+        const std::uint64_t xcr0 = read_xcr0();
+        f.os_avx = (xcr0 & 0x6) == 0x6;
+        f.os_avx512 = f.os_avx && (xcr0 & 0xe0) == 0xe0;
+    }
+    if (__get_cpuid_count(7, 0, &a, &b, &c, &d)) {
+        f.bmi1 = b & bit_BMI;
+        f.avx2 = b & bit_AVX2;
+        f.bmi2 = b & bit_BMI2;
+        f.avx512f = b & bit_AVX512F;
+        f.avx512dq = b & bit_AVX512DQ;
+        f.avx512cd = b & bit_AVX512CD;
+        f.avx512bw = b & bit_AVX512BW;
+        f.avx512vl = b & bit_AVX512VL;
+    }
+    return f;
+}
+
+const CpuFeatures& features() {
+    static const CpuFeatures f = detect();
+    return f;
+}
+
+} // namespace
+
+std::string_view isa_name(Isa isa) noexcept {
+    switch (isa) {
+    case Isa::scalar:
+        return "scalar";
+    case Isa::sse4:
+        return "sse4";
+    case Isa::avx2:
+        return "avx2";
+    case Isa::avx512:
+        return "avx512";
+    }
+    return "unknown";
+}
+
+std::optional<Isa> parse_isa(std::string_view name) noexcept {
+    for (Isa isa : kAllIsas)
+        if (isa_name(isa) == name) return isa;
+    return std::nullopt;
+}
+
+int isa_width(Isa isa) noexcept {
+    switch (isa) {
+    case Isa::scalar:
+        return 1;
+    case Isa::sse4:
+        return 4;
+    case Isa::avx2:
+        return 8;
+    case Isa::avx512:
+        return 16;
+    }
+    return 1;
+}
+
+bool isa_supported(Isa isa) noexcept {
+    const CpuFeatures& f = features();
+    const bool sse4 = f.sse42 && f.popcnt;
+    const bool avx2 = sse4 && f.os_avx && f.avx2 && f.fma && f.bmi1 && f.bmi2 && f.f16c;
+    switch (isa) {
+    case Isa::scalar:
+        return true;
+    case Isa::sse4:
+        return sse4;
+    case Isa::avx2:
+        return avx2;
+    case Isa::avx512:
+        return avx2 && f.os_avx512 && f.avx512f && f.avx512dq && f.avx512bw && f.avx512vl &&
+               f.avx512cd;
+    }
+    return false;
+}
+
+Isa best_isa() noexcept {
+    for (Isa isa : {Isa::avx512, Isa::avx2, Isa::sse4})
+        if (isa_supported(isa)) return isa;
+    return Isa::scalar;
+}
+
+void require_isa(Isa isa) {
+    if (!isa_supported(isa))
+        throw Error(ErrorCode::unsupported_isa,
+                    "ISA '" + std::string(isa_name(isa)) + "' is not supported by this CPU/OS");
+}
+
+Isa selected_isa() {
+    const char* env = std::getenv("KDPACK_ISA");
+    if (env == nullptr || *env == '\0') return best_isa();
+    const std::optional<Isa> isa = parse_isa(env);
+    if (!isa)
+        throw Error(ErrorCode::unsupported_isa,
+                    "KDPACK_ISA='" + std::string(env) + "' is not one of scalar|sse4|avx2|avx512");
+    require_isa(*isa);
+    return *isa;
+}
+
+} // namespace kdpack

@@ -1,0 +1,27 @@
+find_package(GTest CONFIG REQUIRED)
+
+# Real meshes live outside the repository; tests that use them print a visible SKIP-style
+# message and fall back to procedural scenes when the folder is absent.
+set(KDPACK_SCENES_DIR "${PROJECT_SOURCE_DIR}/../shared/scenes/ply" CACHE PATH
+    "Folder with the shared benchmark meshes (*.ply.gz)")
+
+# kdpack_add_test(<name> SOURCES ... [LIBS ...] [LABELS ...] [TIMEOUT s])
+# One executable is one ctest entry, so a test's run time is easy to see and to budget.
+function(kdpack_add_test name)
+  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main kdpack_warnings)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
+  add_test(NAME ${name} COMMAND ${name})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT}
+                       ENVIRONMENT "KDPACK_SCENES_DIR=${KDPACK_SCENES_DIR}")
+endfunction()
+
+foreach(area kernels simd accel reliability package examples)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+    add_subdirectory(${area})
+  endif()
+endforeach()
