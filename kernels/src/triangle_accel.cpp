@@ -1,0 +1,233 @@
+#include "kdpack/triangle_accel.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "kdpack/error.hpp"
+
+namespace kdpack {
+namespace {
+
+using Vec3d = std::array<double, 3>;
+
+Vec3d to_double(Point3 p) {
+    return {double{p.x}, double{p.y}, double{p.z}};
+}
+
+Vec3d sub(const Vec3d& a, const Vec3d& b) {
+    return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+}
+
+Vec3d cross(const Vec3d& a, const Vec3d& b) {
+    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+
+// Rounds to float and tells whether the result is finite.
+bool to_float(double value, float& out) {
+    out = static_cast<float>(value);
+    return std::isfinite(out);
+}
+
+struct Precomputation {
+    TriangleDefect defect = TriangleDefect::none;
+    PrecomputedTriangle tri{};
+};
+
+// The terms are derived in double, where differences and products of float coordinates are
+// (nearly) exact, and rounded to float once; only the trace-time arithmetic is float.
+Precomputation precompute(Point3 a, Point3 b, Point3 c, std::uint32_t prim) {
+    if (!is_finite(a) || !is_finite(b) || !is_finite(c)) return {TriangleDefect::non_finite};
+    const Vec3d A = to_double(a);
+    const Vec3d e1 = sub(to_double(b), A); // B - A
+    const Vec3d e2 = sub(to_double(c), A); // C - A
+    const Vec3d n = cross(e1, e2);
+
+    // Dominant axis, ties to the lower axis (deterministic, as kdpack::dominant_axis).
+    std::uint32_t k = 0;
+    if (std::fabs(n[1]) > std::fabs(n[k])) k = 1;
+    if (std::fabs(n[2]) > std::fabs(n[k])) k = 2;
+    if (n[k] == 0.0) return {TriangleDefect::zero_area};
+    const std::uint32_t ku = next_axis(k), kv = next_axis(ku);
+
+    // n[k] is also the determinant of the projected edges (e1_u e2_v - e1_v e2_u).
+    const double det = n[k];
+    Precomputation p;
+    PrecomputedTriangle& t = p.tri;
+    t.k = k;
+    t.prim = prim;
+    const double n_u = n[ku] / det, n_v = n[kv] / det;
+    t.n_u = static_cast<float>(n_u); // |n_u|, |n_v| <= 1 because k is dominant
+    t.n_v = static_cast<float>(n_v);
+    if (!to_float(A[k] + n_u * A[ku] + n_v * A[kv], t.n_d)) return {TriangleDefect::non_finite};
+
+    // beta = ((H - A) x e2)_k / det, gamma = (e1 x (H - A))_k / det, expanded to
+    // linear functions of the projected hit point H.
+    const double b_nu = e2[kv] / det, b_nv = -e2[ku] / det;
+    const double c_nu = -e1[kv] / det, c_nv = e1[ku] / det;
+    const bool finite = to_float(b_nu, t.b_nu) && to_float(b_nv, t.b_nv) &&
+                        to_float(-(b_nu * A[ku] + b_nv * A[kv]), t.b_d) && to_float(c_nu, t.c_nu) &&
+                        to_float(c_nv, t.c_nv) && to_float(-(c_nu * A[ku] + c_nv * A[kv]), t.c_d);
+    if (!finite) return {TriangleDefect::zero_area};
+    return p;
+}
+
+void require_mesh(bool condition, const std::string& what) {
+    if (!condition) throw Error(ErrorCode::invalid_mesh, what);
+}
+
+// Padding lanes: finite, NaN-free terms with beta = -1 at every finite hit point, which fails
+// beta >= 0 (and an infinite or NaN point fails anyway). valid_mask excludes them as well.
+constexpr PrecomputedTriangle kPaddingLane{0.0f, 0.0f, 0.0f, 0.0f, 0.0f,        -1.0f,
+                                           0.0f, 0.0f, 0.0f, 0u,   kInvalidPrim};
+
+template <int M>
+void set_lane(TriangleBlock<M>& block, int i, const PrecomputedTriangle& t) {
+    block.n_u[i] = t.n_u;
+    block.n_v[i] = t.n_v;
+    block.n_d[i] = t.n_d;
+    block.b_nu[i] = t.b_nu;
+    block.b_nv[i] = t.b_nv;
+    block.b_d[i] = t.b_d;
+    block.c_nu[i] = t.c_nu;
+    block.c_nv[i] = t.c_nv;
+    block.c_d[i] = t.c_d;
+    block.prim[i] = t.prim;
+}
+
+} // namespace
+
+TriangleDefect classify_triangle(Point3 a, Point3 b, Point3 c) {
+    return precompute(a, b, c, 0).defect;
+}
+
+std::optional<PrecomputedTriangle> precompute_triangle(Point3 a, Point3 b, Point3 c,
+                                                       std::uint32_t prim) {
+    const Precomputation p = precompute(a, b, c, prim);
+    if (p.defect != TriangleDefect::none) return std::nullopt;
+    return p.tri;
+}
+
+std::vector<PrecomputedTriangle> precompute_mesh(const MeshView& mesh, PrecomputeReport* report) {
+    require_mesh(mesh.positions.size() % 3 == 0, "position count " +
+                                                     std::to_string(mesh.positions.size()) +
+                                                     " is not a multiple of 3");
+    require_mesh(mesh.indices.size() % 3 == 0,
+                 "index count " + std::to_string(mesh.indices.size()) + " is not a multiple of 3");
+    require_mesh(mesh.triangle_count() < kInvalidPrim, "too many triangles for 32-bit ids");
+    const std::size_t vertices = mesh.vertex_count();
+    for (std::size_t i = 0; i < mesh.indices.size(); ++i)
+        require_mesh(mesh.indices[i] < vertices, "index " + std::to_string(mesh.indices[i]) +
+                                                     " of triangle " + std::to_string(i / 3) +
+                                                     " is out of range (" +
+                                                     std::to_string(vertices) + " vertices)");
+
+    PrecomputeReport counts;
+    counts.input = mesh.triangle_count();
+    std::vector<PrecomputedTriangle> out;
+    out.reserve(counts.input);
+    for (std::size_t tri = 0; tri < counts.input; ++tri) {
+        const Precomputation p = precompute(mesh.corner(tri, 0), mesh.corner(tri, 1),
+                                            mesh.corner(tri, 2), static_cast<std::uint32_t>(tri));
+        switch (p.defect) {
+        case TriangleDefect::none:
+            out.push_back(p.tri);
+            break;
+        case TriangleDefect::zero_area:
+            ++counts.zero_area;
+            break;
+        case TriangleDefect::non_finite:
+            ++counts.non_finite;
+            break;
+        }
+    }
+    counts.kept = out.size();
+    if (report != nullptr) *report = counts;
+    return out;
+}
+
+// The operation order below is part of the contract: the SIMD kernels in
+// kdpack/simd/triangle_kernels.hpp repeat it operation for operation, and this file and the
+// kernels are compiled with -ffp-contract=off, so both produce bit-identical t, u, v.
+bool intersect(const PrecomputedTriangle& tri, const Ray& ray, Hit& hit) {
+    const int k = static_cast<int>(tri.k);
+    const int ku = static_cast<int>(next_axis(tri.k));
+    const int kv = static_cast<int>(next_axis(static_cast<std::uint32_t>(ku)));
+    const float ok = ray.origin[k], ou = ray.origin[ku], ov = ray.origin[kv];
+    const float dk = ray.direction[k], du = ray.direction[ku], dv = ray.direction[kv];
+
+    // Division rather than a reciprocal: one rounding, and 0 (parallel ray) gives inf/NaN,
+    // which the window or the edge tests below reject.
+    const float denom = (dk + tri.n_u * du) + tri.n_v * dv;
+    const float num = ((tri.n_d - ok) - tri.n_u * ou) - tri.n_v * ov;
+    const float t = num / denom;
+    if (!(t >= ray.tmin && t <= ray.tmax && t < hit.t)) return false;
+
+    // An infinite t gives an infinite or NaN hit point and fails an edge test, so a reported
+    // hit is always finite.
+    const float hu = ou + t * du;
+    const float hv = ov + t * dv;
+    const float beta = (tri.b_nu * hu + tri.b_nv * hv) + tri.b_d;
+    const float gamma = (tri.c_nu * hu + tri.c_nv * hv) + tri.c_d;
+    if (!(beta >= 0.0f && gamma >= 0.0f && beta + gamma <= 1.0f)) return false;
+    hit = {t, beta, gamma, tri.prim};
+    return true;
+}
+
+template <int M>
+std::size_t append_blocks(TriangleBlockVector<M>& out, std::span<const PrecomputedTriangle> tris) {
+    const std::size_t before = out.size();
+    for (std::uint32_t k = 0; k < 3; ++k) {
+        int lane = M; // no open block for this k yet
+        for (const PrecomputedTriangle& tri : tris) {
+            if (tri.k != k) continue;
+            if (lane == M) {
+                TriangleBlock<M>& block = out.emplace_back();
+                for (int i = 0; i < M; ++i)
+                    set_lane(block, i, kPaddingLane);
+                block.k = k;
+                block.valid_mask = 0;
+                lane = 0;
+            }
+            set_lane(out.back(), lane, tri);
+            out.back().valid_mask |= 1u << lane;
+            ++lane;
+        }
+    }
+    return out.size() - before;
+}
+
+template std::size_t append_blocks<4>(TriangleBlockVector<4>&,
+                                      std::span<const PrecomputedTriangle>);
+template std::size_t append_blocks<8>(TriangleBlockVector<8>&,
+                                      std::span<const PrecomputedTriangle>);
+template std::size_t append_blocks<16>(TriangleBlockVector<16>&,
+                                       std::span<const PrecomputedTriangle>);
+
+TriangleSoA TriangleSoA::build(const MeshView& mesh) {
+    TriangleSoA soa;
+    const std::vector<PrecomputedTriangle> tris = precompute_mesh(mesh, &soa.report);
+    for (AlignedVector<float>* term : {&soa.n_u, &soa.n_v, &soa.n_d, &soa.b_nu, &soa.b_nv, &soa.b_d,
+                                       &soa.c_nu, &soa.c_nv, &soa.c_d})
+        term->reserve(tris.size());
+    soa.k.reserve(tris.size());
+    soa.prim.reserve(tris.size());
+    for (const PrecomputedTriangle& t : tris) {
+        soa.n_u.push_back(t.n_u);
+        soa.n_v.push_back(t.n_v);
+        soa.n_d.push_back(t.n_d);
+        soa.b_nu.push_back(t.b_nu);
+        soa.b_nv.push_back(t.b_nv);
+        soa.b_d.push_back(t.b_d);
+        soa.c_nu.push_back(t.c_nu);
+        soa.c_nv.push_back(t.c_nv);
+        soa.c_d.push_back(t.c_d);
+        soa.k.push_back(t.k);
+        soa.prim.push_back(t.prim);
+    }
+    return soa;
+}
+
+} // namespace kdpack
