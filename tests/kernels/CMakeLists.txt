@@ -1,3 +1,5 @@
 kdpack_add_test(vec_ray_test SOURCES vec_ray_test.cpp LIBS kdpack::kernels LABELS "kernels;fast")
 kdpack_add_test(isa_test SOURCES isa_test.cpp LIBS kdpack::kernels LABELS "kernels;fast")
 kdpack_add_test(sphere_test SOURCES sphere_test.cpp LIBS kdpack::kernels LABELS "kernels;fast")
+kdpack_add_test(plane_test SOURCES plane_test.cpp LIBS kdpack::kernels LABELS "kernels;fast")
+kdpack_add_test(slab_test SOURCES slab_test.cpp LIBS kdpack::kernels LABELS "kernels;fast")
