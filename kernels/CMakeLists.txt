@@ -1,6 +1,7 @@
 # kdpack::kernels: geometry kernels (scalar references and SIMD packets) and ISA dispatch.
 add_library(kdpack_kernels STATIC
   src/isa.cpp
+  src/polygon.cpp
   src/triangle_accel.cpp
 )
 # The scalar triangle reference and the SIMD kernels must round identically (see
