@@ -22,7 +22,7 @@ bool all_finite(std::span<const Point3> vertices) {
 
 /// Even-odd crossing test of the point q (relative to vertices[0], already projected) against
 /// the loop. A horizontal ray from q towards +u crosses an edge a -> b when the edge
-/// straddles q's v (vertices exactly at q.v count as above, the +dv of the boundary rule) and
+/// straddles q's v (a vertex exactly at q.v counts as below q: the +dv of the boundary rule) and
 /// q lies strictly left of the upward-directed edge (the +du: a point exactly on the edge's
 /// line does not count). The orientation o = (b - a) x (q - a) decides without division.
 bool crosses_odd(std::span<const Point3> vertices, Projection p, float qu, float qv) {
