@@ -97,7 +97,8 @@ std::optional<PolygonHit> intersect(std::span<const Point3> vertices, const Ray&
     const float t = dot(to_first, n) / denominator;
     if (!is_finite(t) || !ray.contains(t)) return std::nullopt;
 
-    // H - V0 formed as t D - (V0 - O), as in the triangle kernel (one rounding at |H - V0|).
+    // H - V0 formed as t D - (V0 - O), as in the triangle kernel (rounding relative to the ray
+    // origin, not at the scale of |H|).
     const Vec3 h = t * ray.direction - to_first;
     const Projection proj(k);
     if (!crosses_odd(vertices, proj, h[proj.u], h[proj.v])) return std::nullopt;

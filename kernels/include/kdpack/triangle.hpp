@@ -52,8 +52,9 @@ inline std::optional<TriangleHit> intersect(const Triangle& tri, const Ray& ray)
     const float t = dot(to_a, n) / denominator; // t = (A - O).N / (D.N)
     if (!is_finite(t) || !ray.contains(t)) return std::nullopt;
 
-    // h = H - A formed as t D - (A - O): one rounding at the scale of |H - A| instead of
-    // rounding H to the scale of |H| first (matters for triangles far from the origin).
+    // h = H - A formed as t D - (A - O): its rounding scales with the distances |A - O| and
+    // |t D| from the ray origin, not with |H| as rounding H = O + t D first would (matters
+    // for a triangle and ray both far from the coordinate origin).
     const Vec3 h = t * ray.direction - to_a;
     const int i = (k + 1) % 3, j = (k + 2) % 3;
     // n[k] == b[i] c[j] - b[j] c[i], the 2-D determinant, computed once above.
