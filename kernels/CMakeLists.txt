@@ -2,6 +2,7 @@
 add_library(kdpack_kernels STATIC
   src/isa.cpp
   src/polygon.cpp
+  src/quadric.cpp
   src/triangle_accel.cpp
 )
 # The scalar triangle reference and the SIMD kernels must round identically (see

@@ -5,3 +5,4 @@ kdpack_add_test(plane_test SOURCES plane_test.cpp LIBS kdpack::kernels LABELS "k
 kdpack_add_test(slab_test SOURCES slab_test.cpp LIBS kdpack::kernels LABELS "kernels;fast")
 kdpack_add_test(triangle_test SOURCES triangle_test.cpp LIBS kdpack::kernels LABELS "kernels;fast")
 kdpack_add_test(polygon_test SOURCES polygon_test.cpp LIBS kdpack::kernels LABELS "kernels;fast")
+kdpack_add_test(quadric_test SOURCES quadric_test.cpp LIBS kdpack::kernels LABELS "kernels;fast")

@@ -3,8 +3,10 @@
 // geometric solve.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cfloat>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 
@@ -50,7 +52,7 @@ double surface_distance(const Sphere& s, const Ray& r, float t) {
 // Tolerance for |(|p - C| - r)|: a few float roundings of the quantities the kernel works with,
 // whose size is |O - C| + r (see docs/numerics.md, "Quadrics").
 double surface_tolerance(const Sphere& s, const Ray& r) {
-    return 16.0 * FLT_EPSILON * (length(r.origin - s.center) + s.radius);
+    return 4.0 * FLT_EPSILON * (length(r.origin - s.center) + s.radius);
 }
 
 } // namespace
@@ -227,6 +229,7 @@ TEST(Sphere, DistantSmallSphereKeepsItsHits) {
     std::mt19937 rng(20261213);
     std::uniform_real_distribution<float> u(-1.0f, 1.0f);
     int naive_losses = 0;
+    double worst = 0; // distance / tolerance
     constexpr int kRays = 2000;
     for (int i = 0; i < kRays; ++i) {
         Vec3 axis{u(rng), u(rng), u(rng)};
@@ -248,8 +251,13 @@ TEST(Sphere, DistantSmallSphereKeepsItsHits) {
         ASSERT_FALSE(hit.empty()) << "ray " << i;
         EXPECT_LE(surface_distance(s, r, hit.enter), surface_tolerance(s, r)) << "ray " << i;
         EXPECT_LE(surface_distance(s, r, hit.exit), surface_tolerance(s, r)) << "ray " << i;
+        worst = std::max({worst, surface_distance(s, r, hit.enter) / surface_tolerance(s, r),
+                          surface_distance(s, r, hit.exit) / surface_tolerance(s, r)});
         if (!naive_hits(s, r)) ++naive_losses;
     }
+    std::printf("sphere 1e4 away: textbook formula lost %d of %d hits, kernel 0; worst surface "
+                "distance %.3f of the bound\n",
+                naive_losses, kRays, worst);
     // Shows the case is a real one: the textbook formula loses many of these hits.
     EXPECT_GT(naive_losses, kRays / 10);
 }
@@ -261,6 +269,7 @@ TEST(Sphere, RandomAgainstDoubleReference) {
     std::mt19937 rng(7);
     std::uniform_real_distribution<float> u(-1.0f, 1.0f);
     int hits = 0, misses = 0;
+    double worst = 0; // surface distance / tolerance
     for (int i = 0; i < 20000; ++i) {
         const Sphere s{{10 * u(rng), 10 * u(rng), 10 * u(rng)}, 0.1f + 2.5f * (u(rng) + 1.0f)};
         Ray r;
@@ -296,6 +305,7 @@ TEST(Sphere, RandomAgainstDoubleReference) {
                     EXPECT_TRUE(ref.real && t >= ref.t0 - slack && t <= ref.t1 + slack) << i;
                 } else {
                     EXPECT_LE(surface_distance(s, r, t), tol) << i;
+                    worst = std::max(worst, surface_distance(s, r, t) / tol);
                 }
             }
         } else {
@@ -310,6 +320,8 @@ TEST(Sphere, RandomAgainstDoubleReference) {
             }
         }
     }
+    std::printf("sphere random: %d hits, %d misses; worst surface distance %.3f of the bound\n",
+                hits, misses, worst);
     // The mix really exercises both outcomes.
     EXPECT_GT(hits, 3000);
     EXPECT_GT(misses, 3000);
