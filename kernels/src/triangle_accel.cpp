@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cfloat>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -163,10 +164,14 @@ bool intersect(const PrecomputedTriangle& tri, const Ray& ray, Hit& hit) {
     const float denom = (dk + tri.n_u * du) + tri.n_v * dv;
     const float num = ((tri.n_d - ok) - tri.n_u * ou) - tri.n_v * ov;
     const float t = num / denom;
-    if (!(t >= ray.tmin && t <= ray.tmax && t < hit.t)) return false;
+    // |denom| <= FLT_MAX rejects non-finite directions: any inf component makes denom inf or
+    // NaN (its coefficient is 1 or |n_u|, |n_v| <= 1, and 0 * inf is NaN), and without this
+    // check an infinite D_k would give t = num / inf = 0 and a bogus hit at the origin.
+    if (!(t >= ray.tmin && t <= ray.tmax && t < hit.t && std::fabs(denom) <= FLT_MAX)) return false;
 
-    // An infinite t gives an infinite or NaN hit point and fails an edge test, so a reported
-    // hit is always finite.
+    // A non-finite origin or an infinite t makes the hit point infinite or NaN, which fails
+    // an edge test (both edge equations have a non-zero coefficient), so a reported hit is
+    // always finite.
     const float hu = ou + t * du;
     const float hv = ov + t * dv;
     const float beta = (tri.b_nu * hu + tri.b_nv * hv) + tri.b_d;

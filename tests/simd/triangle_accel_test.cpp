@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "kdpack/error.hpp"
+#include "kdpack/triangle.hpp"
 #include "kdpack/triangle_accel.hpp"
 
 using namespace kdpack;
@@ -191,6 +192,8 @@ TEST(TriangleAccel, BadRaysMiss) {
         Ray::line({0.25f, 0.25f, 1.0f}, {0, kNaN, -1}),
         Ray::line({kInfinity, 0.25f, 1.0f}, {0, 0, -1}),
         Ray::line({0.25f, 0.25f, 1.0f}, {kInfinity, 0, -1}),
+        Ray::half_line({0.25f, 0.25f, 1.0f}, {0, 0, -kInfinity}), // would give t = -1/inf = -0
+        Ray::half_line({0.25f, 0.25f, 1.0f}, {0, 0, kInfinity}),
         Ray{{0.25f, 0.25f, 1.0f}, {0, 0, -1}, kNaN, kInfinity},
         Ray{{0.25f, 0.25f, 1.0f}, {0, 0, -1}, 0.0f, kNaN},
         Ray::line({0.25f, 0.25f, 1.0f}, {1e-45f, 0, 1e-45f}), // grazing: t ~ 1e45 overflows
@@ -371,4 +374,38 @@ TEST(TriangleAccel, BlocksAreKUniformAndPadded8) {
 }
 TEST(TriangleAccel, BlocksAreKUniformAndPadded16) {
     check_blocks<16>();
+}
+
+// The precomputed test and the scalar notes' algorithm (kdpack/triangle.hpp) agree on every
+// random pair (well-shaped triangles, non-grazing rays) that is not within 1e-3 (barycentric)
+// of an edge, with the same t, u, v convention.
+TEST(TriangleAccel, AgreesWithTheNotesAlgorithm) {
+    std::mt19937 rng(99);
+    std::uniform_real_distribution<float> w(-0.2f, 1.2f);
+    int compared = 0, hits = 0;
+    for (int i = 0; i < 200000; ++i) {
+        const Point3 a = random_point(rng, 5.0f), b = random_point(rng, 5.0f),
+                     c = random_point(rng, 5.0f);
+        const std::optional<PrecomputedTriangle> tri = precompute_triangle(a, b, c, 1);
+        if (!tri || quality(a, b, c) < 0.2) continue;
+        const Point3 origin = random_point(rng, 20.0f);
+        const Ray ray{origin, affine(a, b, c, w(rng), w(rng)) - origin, 0.0f, 1e30f};
+        const DoubleHit ref = reference(a, b, c, ray);
+        const double margin = std::min({ref.beta, ref.gamma, 1.0 - ref.beta - ref.gamma});
+        if (std::fabs(margin) < 1e-3 || std::fabs(ref.t) < 1e-3) continue;
+        // Grazing rays make t ill-conditioned in any algorithm; keep |cos| >= 0.05.
+        const float cosine = dot(normalize(ray.direction), normalize(cross(b - a, c - a)));
+        if (std::fabs(cosine) < 0.05f) continue;
+        ++compared;
+        const std::optional<TriangleHit> notes = kdpack::intersect(Triangle{a, b, c}, ray);
+        Hit hit;
+        ASSERT_EQ(intersect(*tri, ray, hit), notes.has_value()) << "i=" << i;
+        if (!notes) continue;
+        ++hits;
+        EXPECT_NEAR(hit.t, notes->t, 1e-3f * std::fabs(notes->t));
+        EXPECT_NEAR(hit.u, notes->u, 1e-3f);
+        EXPECT_NEAR(hit.v, notes->v, 1e-3f);
+    }
+    EXPECT_GT(compared, 50000);
+    EXPECT_GT(hits, 30000);
 }

@@ -82,7 +82,8 @@ std::vector<PrecomputedTriangle> precompute_mesh(const MeshView& mesh, Precomput
 /// Scalar reference of the precomputed test: if the ray hits within
 /// [ray.tmin, ray.tmax] and strictly before hit.t, set hit = {t, u, v, prim} and return true.
 /// Edges are inclusive (beta >= 0, gamma >= 0, beta + gamma <= 1). A ray parallel to the
-/// plane, a NaN lane or a hit point outside float range is a miss; a reported hit is finite.
+/// plane, a NaN/Inf origin, direction or window, or a hit point outside float range is a
+/// miss; a reported hit is finite.
 /// This exact sequence of float operations is what every SIMD kernel reproduces.
 bool intersect(const PrecomputedTriangle& tri, const Ray& ray, Hit& hit);
 
