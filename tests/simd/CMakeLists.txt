@@ -19,3 +19,27 @@ if(KDPACK_WITH_EMBREE)
   kdpack_add_test(packet_layout_test SOURCES packet_layout_test.cpp LIBS kdpack::kernels embree
                   LABELS "simd;fast")
 endif()
+
+# Vectorization guard, layer 2: the object code of each ISA's entry points holds packed
+# single-precision arithmetic of that ISA's width in its loops and calls nothing out of line
+# (check_vectorization.cmake, docs/vectorization.md). An unoptimized build calls every xsimd
+# operator out of line by design, so Debug builds do not register it.
+find_program(KDPACK_OBJDUMP NAMES objdump DOC "objdump used by the vectorization code check")
+if(CMAKE_BUILD_TYPE STREQUAL "Debug")
+  message(STATUS "kdpack: vectorization code check not registered (Debug build is unoptimized)")
+elseif(NOT KDPACK_OBJDUMP)
+  message(WARNING "kdpack: objdump not found; the vectorization code check is not registered")
+else()
+  foreach(isa sse4 avx2 avx512)
+    add_test(NAME vectorization_code_${isa}
+             COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${KDPACK_OBJDUMP}
+                     -DOBJECT=$<TARGET_OBJECTS:kdpack_simd_${isa}> -DISA=${isa}
+                     -DENTRY_POINTS=${PROJECT_SOURCE_DIR}/kernels/include/kdpack/simd/entry_points.inc
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_vectorization.cmake)
+    set_tests_properties(vectorization_code_${isa} PROPERTIES LABELS "vectorization;simd"
+                         TIMEOUT 60)
+  endforeach()
+endif()
+
+kdpack_add_test(dispatch_test SOURCES dispatch_test.cpp LIBS kdpack::kernels
+                LABELS "vectorization;simd;fast")
