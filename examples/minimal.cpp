@@ -9,9 +9,11 @@
 
 int main() {
     // A unit square at z = 0 (triangles 0 and 1) and a small triangle above it at z = 1 (2).
-    const std::vector<float> positions = {0, 0,    0,    1, 0,    0,    1, 1,    0,    0, 1,
-                                          0, 0.1f, 0.1f, 1, 0.5f, 0.1f, 1, 0.1f, 0.5f, 1};
-    const std::vector<std::uint32_t> indices = {0, 1, 2, 0, 2, 3, 4, 5, 6};
+    // clang-format off
+    const std::vector<float> positions = {0, 0, 0,  1, 0, 0,  1, 1, 0,  0, 1, 0,
+                                          0.1f, 0.1f, 1,  0.5f, 0.1f, 1,  0.1f, 0.5f, 1};
+    const std::vector<std::uint32_t> indices = {0, 1, 2,  0, 2, 3,  4, 5, 6};
+    // clang-format on
     const kdpack::Scene scene(positions, indices); // throws kdpack::Error on a bad mesh
 
     // Four rays looking down from z = 2, in Embree's RTCRay4/RTCHit4 memory layout.
