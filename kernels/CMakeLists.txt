@@ -13,23 +13,17 @@ set_property(SOURCE src/triangle_accel.cpp src/simd/scalar_kernels.cpp APPEND PR
              COMPILE_OPTIONS -ffp-contract=off)
 
 # One OBJECT library per ISA (kdpack_simd_sse4, _avx2, _avx512), each a single TU with that
-# ISA's flags; their objects go into kdpack_kernels, and tests can objdump them through
+# ISA's flags (which include -ffp-contract=off, cmake/KdpackIsa.cmake); their objects go into
+# kdpack_kernels, and tests can objdump them through
 # $<TARGET_OBJECTS:kdpack_simd_<isa>>.
 foreach(isa sse4 avx2 avx512)
   add_library(kdpack_simd_${isa} OBJECT src/simd/isa_${isa}.cpp)
   kdpack_isa_sources(${isa} src/simd/isa_${isa}.cpp)
-  set_property(SOURCE src/simd/isa_${isa}.cpp APPEND PROPERTY COMPILE_OPTIONS -ffp-contract=off)
   target_include_directories(kdpack_simd_${isa} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_compile_features(kdpack_simd_${isa} PRIVATE cxx_std_20)
   target_link_libraries(kdpack_simd_${isa} PRIVATE xsimd kdpack_warnings)
   target_sources(kdpack_kernels PRIVATE $<TARGET_OBJECTS:kdpack_simd_${isa}>)
 endforeach()
-# GCC 12's AVX-512 intrinsics (_mm512_sqrt_ps, _mm512_min_ps, ...) trip a false
-# -Wmaybe-uninitialized on their _mm512_undefined_ps() operand (GCC bug 105593, fixed in 13).
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-  set_property(SOURCE src/simd/isa_avx512.cpp APPEND PROPERTY COMPILE_OPTIONS
-               -Wno-maybe-uninitialized)
-endif()
 add_library(kdpack::kernels ALIAS kdpack_kernels)
 set_target_properties(kdpack_kernels PROPERTIES EXPORT_NAME kernels OUTPUT_NAME kdpack_kernels)
 target_include_directories(kdpack_kernels PUBLIC

@@ -20,6 +20,13 @@ if(KDPACK_WITH_EMBREE)
                   LABELS "simd;fast")
 endif()
 
+# The xsimd 8.1 shims, checked once per ISA (each checks TU with its ISA's flags).
+kdpack_add_test(shims_test SOURCES shims_test.cpp shims_sse4.cpp shims_avx2.cpp
+                shims_avx512.cpp LIBS kdpack::kernels LABELS "vectorization;simd" TIMEOUT 60)
+foreach(isa sse4 avx2 avx512)
+  kdpack_isa_sources(${isa} shims_${isa}.cpp)
+endforeach()
+
 # Vectorization guard, layer 2: the object code of each ISA's entry points holds packed
 # single-precision arithmetic of that ISA's width in its loops and calls nothing out of line
 # (check_vectorization.cmake, docs/vectorization.md). An unoptimized build calls every xsimd
