@@ -26,7 +26,7 @@ struct RayPacket {
 
 /// W closest hits: t (+inf: none yet), u = beta, v = gamma, prim (kInvalidPrim bit pattern
 /// as int32 -1 for none). prim is int32 because xsimd 8.1 converts float masks to int32 masks
-/// (bool_cast) but not to uint32 ones; the bits are the uint32 ids.
+/// (bool_cast) but not to uint32 ones; the bits are the uint32 ids, blended with select_bits.
 template <class Arch>
 struct HitPacket {
     Floats<Arch> t, u, v;
@@ -43,7 +43,7 @@ struct HitPacket {
         t = xsimd::select(lanes, new_t, t);
         u = xsimd::select(lanes, new_u, u);
         v = xsimd::select(lanes, new_v, v);
-        prim = xsimd::select(xsimd::bool_cast(lanes), new_prim, prim);
+        prim = select_bits(lanes, new_prim, prim);
     }
 };
 
@@ -65,7 +65,7 @@ inline void store_lanes(float* row, int first, const Mask<Arch>& lanes, const Fl
 template <class Arch>
 inline void store_lanes(std::uint32_t* row, int first, const Mask<Arch>& lanes,
                         const Ints<Arch>& x) {
-    xsimd::select(xsimd::bool_cast(lanes), x, load_lanes<Arch>(row, first))
+    select_bits(lanes, x, load_lanes<Arch>(row, first))
         .store_aligned(reinterpret_cast<std::int32_t*>(row) + first);
 }
 

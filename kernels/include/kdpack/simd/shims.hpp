@@ -10,6 +10,9 @@
 //     operand when the lanes are unordered (NaN); these keep std::min/std::max's rule
 //     (return the first argument unless the second is strictly smaller/larger), so packet
 //     kernels reproduce scalar code that uses std::min/std::max bit for bit.
+//   - select_bits(m, a, b): an int32 select blended as float bits. xsimd 8.1's integer select
+//     for avx512bw calls _mm512_mask_blend_epi8/16, which GCC 12 defines as casting macros
+//     when not optimizing, so it does not compile in Debug builds.
 // xsimd::any, xsimd::none and xsimd::all exist in 8.1 and are used directly.
 #pragma once
 
@@ -88,6 +91,14 @@ inline void narrow(Mask<Arch>& m, const Mask<Arch>& c) {
 template <class Arch>
 inline Mask<Arch> and_not(const Mask<Arch>& m, const Mask<Arch>& c) {
     return m & ~c;
+}
+
+/// Lane by lane m ? a : b for int32 lanes, bit-exact (a blend never alters float bits).
+template <class Arch>
+inline Ints<Arch> select_bits(const Mask<Arch>& m, const Ints<Arch>& a, const Ints<Arch>& b) {
+    const Floats<Arch> blended = xsimd::select(m, xsimd::bitwise_cast<Floats<Arch>>(a),
+                                               xsimd::bitwise_cast<Floats<Arch>>(b));
+    return xsimd::bitwise_cast<Ints<Arch>>(blended);
 }
 
 /// std::min(a, b) lane by lane: b if b < a, else a (so a NaN in `a` is kept).
