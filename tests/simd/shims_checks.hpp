@@ -49,6 +49,15 @@ std::vector<std::string> shim_failures() {
     check(to_bitmask(and_not(from_bitmask<Arch>(full), lower)) == (full & ~to_bitmask(lower)),
           "and_not is m & ~c");
 
+    // select_bits keeps every bit of the int32 lanes, including NaN-like patterns (-1).
+    alignas(64) std::int32_t ids[W], picked[W];
+    for (int i = 0; i < W; ++i)
+        ids[i] = i % 3 == 0 ? -1 : 0x7fc00001 + i;
+    select_bits(lower, Ints<Arch>::load_aligned(ids), Ints<Arch>(12345)).store_aligned(picked);
+    for (int i = 0; i < W; ++i)
+        check(picked[i] == (((to_bitmask(lower) >> i) & 1u) ? ids[i] : 12345),
+              "select_bits lane " + std::to_string(i));
+
     // Horizontal min/max, ignoring NaN lanes.
     check(reduce_min(v) == -3.0f, "reduce_min");
     check(reduce_max(v) == static_cast<float>(W - 4), "reduce_max");
