@@ -156,8 +156,11 @@ bool intersect(const PrecomputedTriangle& tri, const Ray& ray, Hit& hit) {
     const int k = static_cast<int>(tri.k);
     const int ku = static_cast<int>(next_axis(tri.k));
     const int kv = static_cast<int>(next_axis(static_cast<std::uint32_t>(ku)));
-    const float ok = ray.origin[k], ou = ray.origin[ku], ov = ray.origin[kv];
-    const float dk = ray.direction[k], du = ray.direction[ku], dv = ray.direction[kv];
+    // Arrays, not Point3::operator[] (a chain of selects on the axis): indexed loads.
+    const float org[3] = {ray.origin.x, ray.origin.y, ray.origin.z};
+    const float dir[3] = {ray.direction.x, ray.direction.y, ray.direction.z};
+    const float ok = org[k], ou = org[ku], ov = org[kv];
+    const float dk = dir[k], du = dir[ku], dv = dir[kv];
 
     // Division rather than a reciprocal: one rounding, and 0 (parallel ray) gives inf/NaN,
     // which the window or the edge tests below reject.
