@@ -1,0 +1,115 @@
+#include "options.hpp"
+
+#include <cstdio>
+#include <stdexcept>
+
+#include <cxxopts.hpp>
+
+#include "kdpack/kd_tree.hpp"
+
+namespace kdpack::render {
+
+namespace {
+
+BackendKind parse_backend(const std::string& name) {
+    if (name == "kdpack") return BackendKind::kdpack;
+    if (name == "embree") return BackendKind::embree;
+    throw std::invalid_argument("--backend must be kdpack or embree, not '" + name + "'");
+}
+
+View parse_view(const std::string& name) {
+    if (name == "normals") return View::normals;
+    if (name == "depth") return View::depth;
+    if (name == "steps") return View::steps;
+    throw std::invalid_argument("--debug must be normals, depth or steps, not '" + name + "'");
+}
+
+LightKind parse_light(const std::string& name) {
+    if (name == "point") return LightKind::point;
+    if (name == "eye") return LightKind::eye;
+    throw std::invalid_argument("--light must be point or eye, not '" + name + "'");
+}
+
+int positive(const cxxopts::ParseResult& result, const char* name, int max) {
+    const int value = result[name].as<int>();
+    if (value < 1 || value > max)
+        throw std::invalid_argument(std::string("--") + name + " must be in [1, " +
+                                    std::to_string(max) + "], not " + std::to_string(value));
+    return value;
+}
+
+} // namespace
+
+std::optional<RenderOptions> parse_options(int argc, char** argv) {
+    const std::string stats_note = KdTree::kStatsEnabled
+                                       ? "this binary has the counters"
+                                       : "needs a build with -DKDPACK_STATS=ON; this one has none";
+    cxxopts::Options spec("kdpack-render",
+                          "Renders a triangle scene with kdpack (or Embree) and writes a PNG:\n"
+                          "ambient occlusion plus one point light with shadows; 16-ray packets "
+                          "for primary rays, the stream API for shadow and AO rays.");
+    // clang-format off
+    spec.add_options()
+        ("scene", "mesh file (.ply/.obj/.off/.gltf/.glb, optionally .gz); default: the "
+                  "built-in procedural scene", cxxopts::value<std::string>())
+        ("o,output", "PNG file to write", cxxopts::value<std::string>()->default_value("render.png"))
+        ("width", "image width in pixels", cxxopts::value<int>()->default_value("512"))
+        ("height", "image height in pixels", cxxopts::value<int>()->default_value("512"))
+        ("camera", "override the scene's view: 'ex,ey,ez,tx,ty,tz[,fov_deg]' (eye, target, "
+                   "vertical field of view)", cxxopts::value<std::string>())
+        ("threads", "tracing threads", cxxopts::value<int>()->default_value("2"))
+        ("spp", "primary samples per pixel (jittered)", cxxopts::value<int>()->default_value("1"))
+        ("ao-samples", "ambient-occlusion rays per primary hit",
+                       cxxopts::value<int>()->default_value("8"))
+        ("light", "point (a light above the camera, with shadow rays) or eye (at the camera, "
+                  "no shadows)", cxxopts::value<std::string>()->default_value("point"))
+        ("backend", "kdpack or embree (same rays)", cxxopts::value<std::string>()->default_value("kdpack"))
+        ("diff", "render with both backends, write OUT-embree.png and OUT-diff.png and "
+                 "print the number of differing pixels")
+        ("debug", "debug view instead of shading: normals, depth, or steps (heat map of "
+                  "kd-tree nodes visited per pixel; " + stats_note + ")",
+                  cxxopts::value<std::string>())
+        ("no-progress", "never draw the progress bar")
+        ("h,help", "print this help");
+    // clang-format on
+    spec.positional_help("");
+    cxxopts::ParseResult result = [&] {
+        try {
+            return spec.parse(argc, argv);
+        } catch (const cxxopts::exceptions::exception& e) {
+            throw std::invalid_argument(e.what());
+        }
+    }();
+    if (result.count("help") != 0) {
+        std::printf("%s\n", spec.help().c_str());
+        return std::nullopt;
+    }
+    if (!result.unmatched().empty())
+        throw std::invalid_argument("unexpected argument '" + result.unmatched().front() + "'");
+
+    RenderOptions options;
+    if (result.count("scene") != 0) options.scene = result["scene"].as<std::string>();
+    options.output = result["output"].as<std::string>();
+    options.width = positive(result, "width", 16384);
+    options.height = positive(result, "height", 16384);
+    if (result.count("camera") != 0) options.camera = result["camera"].as<std::string>();
+    options.threads = positive(result, "threads", 256);
+    options.spp = positive(result, "spp", 1024);
+    options.ao_samples = positive(result, "ao-samples", 1024);
+    options.light = parse_light(result["light"].as<std::string>());
+    options.backend = parse_backend(result["backend"].as<std::string>());
+    options.diff = result.count("diff") != 0;
+    if (result.count("debug") != 0) options.view = parse_view(result["debug"].as<std::string>());
+    options.progress = result.count("no-progress") == 0;
+    if (options.view == View::steps && !KdTree::kStatsEnabled)
+        throw std::invalid_argument(
+            "--debug steps needs the kd-tree traversal counters, which this build does not "
+            "have: reconfigure with -DKDPACK_STATS=ON (cmake -S . -B build-stats "
+            "-DKDPACK_STATS=ON) and rebuild kdpack-render");
+    if (options.view == View::steps && options.backend == BackendKind::embree)
+        throw std::invalid_argument("--debug steps counts kdpack's kd-tree steps: use "
+                                    "--backend kdpack");
+    return options;
+}
+
+} // namespace kdpack::render

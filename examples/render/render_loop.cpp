@@ -1,0 +1,211 @@
+#include "render_loop.hpp"
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "kdpack_tools/random.hpp"
+
+namespace kdpack::render {
+
+namespace {
+
+constexpr int kBlock = 4;                               // a packet is 4 x 4 pixels
+constexpr int kTile = 16;                               // a tile is 16 x 16 pixels
+constexpr int kBlocksPerRow = kTile / kBlock;           // 4
+constexpr int kPackets = kBlocksPerRow * kBlocksPerRow; // 16 packets per tile
+constexpr int kTilePixels = kTile * kTile;
+static_assert(kBlock * kBlock == kPacketWidth);
+
+// Seeds of the per-pixel random streams: one for the pixel jitter, one for the AO rays, so
+// that both backends draw exactly the same numbers for the same pixel and sample.
+std::uint64_t pixel_seed(std::uint64_t pixel, int sample, std::uint64_t stream) {
+    return (pixel << 24 | std::uint64_t(sample) << 2 | stream) * 0x9e3779b97f4a7c15ull;
+}
+
+// Per-thread buffers, sized once for the largest tile (no allocation per tile).
+struct TileScratch {
+    std::array<PrimaryPacket, kPackets> packets;
+    std::array<PrimaryHits, kPackets> hits;
+    std::array<LaneMask, kPackets> masks;
+    std::array<Rgb, kTilePixels> sum;
+    std::array<SurfacePoint, kTilePixels> points;
+    std::array<int, kTilePixels> point_pixel; // tile-local pixel of each surface point
+    std::array<int, kTilePixels + 1>
+        first_ray; // its secondary rays: [first_ray[i], first_ray[i+1])
+    std::vector<Ray> secondary;
+    std::vector<std::uint8_t> occluded;
+
+    explicit TileScratch(const Lighting& lighting)
+        : secondary(std::size_t(kTilePixels) * max_secondary_rays(lighting)),
+          occluded(secondary.size()) {}
+};
+
+struct TileRect {
+    int x0, y0, x1, y1; // pixels [x0, x1) x [y0, y1)
+};
+
+class TileRenderer {
+  public:
+    TileRenderer(const RenderJob& job, const TraceBackend& backend, RenderResult& result)
+        : job_(job), backend_(backend), result_(result), scratch_(job.lighting) {}
+
+    void render(const TileRect& tile);
+    std::uint64_t primary_traced = 0, secondary_traced = 0;
+
+  private:
+    void trace_primary(const TileRect& tile, int sample);
+    void shade_hits(const TileRect& tile, int sample);
+
+    const RenderJob& job_;
+    const TraceBackend& backend_;
+    RenderResult& result_;
+    TileScratch scratch_;
+};
+
+void TileRenderer::trace_primary(const TileRect& tile, int sample) {
+    for (int p = 0; p < kPackets; ++p) {
+        PrimaryPacket& rays = scratch_.packets[p];
+        clear_hits(scratch_.hits[p]);
+        for (int lane = 0; lane < kPacketWidth; ++lane) {
+            const int x = tile.x0 + (p % kBlocksPerRow) * kBlock + lane % kBlock;
+            const int y = tile.y0 + (p / kBlocksPerRow) * kBlock + lane / kBlock;
+            const bool inside = x < tile.x1 && y < tile.y1;
+            scratch_.masks[p][lane] = inside ? -1 : 0;
+            float jx = 0.5f, jy = 0.5f;
+            if (inside && job_.spp > 1) {
+                tools::Rng rng(pixel_seed(std::uint64_t(y) * job_.width + x, sample, 0));
+                jx = rng.uniform();
+                jy = rng.uniform();
+            }
+            // Inactive lanes still hold a valid ray: Embree's packets read every lane.
+            set_ray(rays, lane,
+                    job_.camera.ray(std::min(x, tile.x1 - 1) + jx, std::min(y, tile.y1 - 1) + jy,
+                                    job_.width, job_.height));
+            primary_traced += inside ? 1 : 0;
+        }
+    }
+    backend_.intersect(scratch_.packets, scratch_.hits, scratch_.masks);
+}
+
+void TileRenderer::shade_hits(const TileRect& tile, int sample) {
+    const Lighting& lighting = job_.lighting;
+    int points = 0;
+    int rays = 0;
+    for (int p = 0; p < kPackets; ++p) {
+        for (int lane = 0; lane < kPacketWidth; ++lane) {
+            if (scratch_.masks[p][lane] == 0) continue;
+            const int lx = (p % kBlocksPerRow) * kBlock + lane % kBlock;
+            const int ly = (p / kBlocksPerRow) * kBlock + lane / kBlock;
+            const int x = tile.x0 + lx, y = tile.y0 + ly;
+            const int local = ly * kTile + lx;
+            const Ray ray = ray_at(scratch_.packets[p], lane);
+            const Hit hit = hit_at(scratch_.packets[p], scratch_.hits[p], lane);
+            const std::size_t pixel = std::size_t(y) * job_.width + x;
+            if (sample == 0) result_.primary_prims[pixel] = hit.prim;
+            Rgb& sum = scratch_.sum[local];
+            if (!hit.valid()) {
+                if (job_.view == View::shaded) {
+                    const Rgb sky = background();
+                    sum = {sum.r + sky.r, sum.g + sky.g, sum.b + sky.b};
+                } else if (job_.view == View::depth) {
+                    sum.r = std::numeric_limits<float>::quiet_NaN();
+                }
+                continue;
+            }
+            const SurfacePoint point = surface_at(*job_.mesh, ray, hit, lighting);
+            if (job_.view == View::normals) {
+                sum = {0.5f + 0.5f * point.normal.x, 0.5f + 0.5f * point.normal.y,
+                       0.5f + 0.5f * point.normal.z};
+                continue;
+            }
+            if (job_.view == View::depth) {
+                sum.r = hit.t * length(ray.direction); // distance from the eye
+                continue;
+            }
+            scratch_.point_pixel[points] = local;
+            scratch_.points[points] = point;
+            scratch_.first_ray[points] = rays;
+            rays += secondary_rays(point, lighting, pixel_seed(pixel, sample, 1),
+                                   std::span(scratch_.secondary).subspan(rays));
+            ++points;
+        }
+    }
+    scratch_.first_ray[points] = rays;
+    if (rays == 0) return;
+    const std::span<const Ray> stream(scratch_.secondary.data(), rays);
+    const std::span<std::uint8_t> occluded(scratch_.occluded.data(), rays);
+    backend_.occluded(stream, occluded);
+    secondary_traced += rays;
+    for (int i = 0; i < points; ++i) {
+        const int first = scratch_.first_ray[i];
+        const Rgb c = shade(scratch_.points[i], lighting,
+                            occluded.subspan(first, scratch_.first_ray[i + 1] - first));
+        Rgb& sum = scratch_.sum[scratch_.point_pixel[i]];
+        sum = {sum.r + c.r, sum.g + c.g, sum.b + c.b};
+    }
+}
+
+void TileRenderer::render(const TileRect& tile) {
+    scratch_.sum.fill(Rgb{});
+    // Debug views show the pixel centre only: an average of normals or depths means nothing.
+    const int samples = job_.view == View::shaded ? job_.spp : 1;
+    for (int s = 0; s < samples; ++s) {
+        trace_primary(tile, s);
+        shade_hits(tile, s);
+    }
+    const float scale = 1.0f / float(samples);
+    for (int y = tile.y0; y < tile.y1; ++y)
+        for (int x = tile.x0; x < tile.x1; ++x) {
+            const Rgb& sum = scratch_.sum[(y - tile.y0) * kTile + (x - tile.x0)];
+            result_.image.at(x, y) = {sum.r * scale, sum.g * scale, sum.b * scale};
+        }
+}
+
+// Depth view: distances become grey levels, near = white, far = dark, misses black.
+void normalize_depth(Image& image) {
+    float lo = std::numeric_limits<float>::infinity(), hi = 0.0f;
+    for (const Rgb& p : image.pixels)
+        if (std::isfinite(p.r)) lo = std::min(lo, p.r), hi = std::max(hi, p.r);
+    const float range = hi > lo ? hi - lo : 1.0f;
+    for (Rgb& p : image.pixels) {
+        const float v = std::isfinite(p.r) ? 1.0f - 0.85f * (p.r - lo) / range : 0.0f;
+        p = {v, v, v};
+    }
+}
+
+} // namespace
+
+RenderResult render(const RenderJob& job, const TraceBackend& backend, Progress& progress) {
+    RenderResult result;
+    result.image = Image(job.width, job.height);
+    result.image.linear = job.view == View::shaded;
+    result.primary_prims.assign(std::size_t(job.width) * job.height, kInvalidPrim);
+    const int tiles_x = (job.width + kTile - 1) / kTile;
+    const int tiles_y = (job.height + kTile - 1) / kTile;
+    std::atomic<std::uint64_t> primary{0}, secondary{0};
+    const auto start = std::chrono::steady_clock::now();
+    parallel_for_tiles(
+        std::size_t(tiles_x) * tiles_y, 1, job.threads, [&](std::size_t begin, std::size_t end) {
+            TileRenderer renderer(job, backend, result);
+            for (std::size_t t = begin; t < end; ++t) {
+                const int tx = int(t % tiles_x), ty = int(t / tiles_x);
+                renderer.render({tx * kTile, ty * kTile, std::min(job.width, (tx + 1) * kTile),
+                                 std::min(job.height, (ty + 1) * kTile)});
+                progress.advance();
+            }
+            primary += renderer.primary_traced;
+            secondary += renderer.secondary_traced;
+        });
+    result.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    result.primary_rays = primary;
+    result.secondary_rays = secondary;
+    if (job.view == View::depth) normalize_depth(result.image);
+    return result;
+}
+
+} // namespace kdpack::render
