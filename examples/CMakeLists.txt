@@ -15,6 +15,7 @@ if(KDPACK_WITH_TOOLS AND TARGET kdpack_support)
     render/render_loop.cpp
     render/shading.cpp
     render/kdpack_backend.cpp
+    render/debug_views.cpp
     render/image_diff.cpp
     render/png_output.cpp
     render/progress.cpp

@@ -6,8 +6,8 @@
 #include <exception>
 #include <string>
 
+#include "debug_views.hpp"
 #include "interim_support.hpp"
-#include "kdpack/error.hpp"
 #include "kdpack/scene.hpp"
 #include "kdpack_backend.hpp"
 #include "kdpack_tools/mesh_io.hpp"
@@ -74,10 +74,24 @@ int run(const RenderOptions& options) {
     job.lighting.ao_radius = 0.05f * diagonal;
     job.lighting.ray_offset = 1e-4f * diagonal;
     job.lighting.shadows = options.light == LightKind::point;
+    // Point light: above the middle of the scene, under the ceiling of interiors (y is up
+    // in every shared scene).
     job.lighting.light = options.light == LightKind::point
-                             ? job.camera.eye + 0.25f * diagonal * job.camera.up
+                             ? bounds.center() + Vec3{0.0f, 0.4f * bounds.diagonal().y, 0.0f}
                              : job.camera.eye;
 
+    if (options.view == View::steps) {
+        StepSummary summary;
+        const Image image = render_step_heat_map(scene, job, summary);
+        write_png(options.output, image);
+        std::printf("steps (inner nodes + leaves) per pixel: min %llu, mean %.1f, max %llu; "
+                    "colours: 0 black .. %llu yellow (99th percentile); %.3f s -> %s\n",
+                    static_cast<unsigned long long>(summary.min), summary.mean,
+                    static_cast<unsigned long long>(summary.max),
+                    static_cast<unsigned long long>(summary.scale), summary.seconds,
+                    options.output.c_str());
+        return 0;
+    }
     const KdpackBackend kdpack(scene);
     const std::size_t tiles = std::size_t((job.width + 15) / 16) * ((job.height + 15) / 16);
     Progress progress("kdpack", tiles, options.progress);

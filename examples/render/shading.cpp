@@ -10,8 +10,8 @@ namespace kdpack::render {
 namespace {
 
 constexpr float kAlbedo = 0.8f;
-constexpr float kAmbientWeight = 0.45f; // sky light, seen through the AO rays
-constexpr float kDirectWeight = 0.75f;  // the point light
+constexpr float kAmbientWeight = 0.5f; // sky light, seen through the AO rays
+constexpr float kDirectWeight = 0.5f;  // the point light
 
 Point3 vertex(const tools::Mesh& mesh, std::uint32_t index) {
     const float* p = &mesh.positions[3 * std::size_t(index)];
