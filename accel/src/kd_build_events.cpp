@@ -1,0 +1,391 @@
+// The O(N log N) SAH kd-tree builder of Wald & Havran (2006), with perfect splits.
+//
+// Every node holds, per axis, the sorted list of its triangles' events: "start" and "end" at
+// the lower and upper bound of the triangle's (clipped) box, or one "planar" event when the
+// box is flat in that axis. Events are sorted once, at the root. At each node:
+//   1. find the cheapest plane: one linear sweep per axis, counting the triangles left of,
+//      in, and right of each candidate plane; in-plane (planar) triangles are costed on
+//      either side and go to the cheaper one;
+//   2. classify the triangles as left-only, right-only or straddling with one more sweep over
+//      the chosen axis' events;
+//   3. split the event lists: the events of one-sided triangles are copied in order (still
+//      sorted), straddling triangles are clipped to each child voxel (kd_clip.cpp) and their
+//      few new events are sorted and merged in. Nothing is ever re-sorted as a whole.
+// Triangles are renumbered locally at every node, which keeps the per-triangle classification
+// private to the node, so that subtrees can be built in parallel without shared state.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include <tbb/parallel_invoke.h>
+#include <tbb/task_arena.h>
+
+#include "kd_build_tree.hpp"
+
+namespace kdpack::detail {
+namespace {
+
+// Event types in the order events at the same position must be swept: ends first (those
+// triangles are left of the plane), then planar ones (in the plane), then starts.
+enum EventType : std::uint32_t { kEnd = 0, kPlanar = 1, kStart = 2 };
+
+/// One event: a position on the axis and code = type << 30 | local triangle index. Sorting by
+/// (pos, code) orders by position, then type, then triangle: a total order, so every sort and
+/// merge is deterministic.
+struct Event {
+    float pos;
+    std::uint32_t code;
+
+    EventType type() const { return static_cast<EventType>(code >> 30); }
+    std::uint32_t tri() const { return code & kTriMask; }
+    static constexpr std::uint32_t kTriMask = (1u << 30) - 1;
+    static Event make(float pos, EventType type, std::uint32_t tri) {
+        return {pos, (static_cast<std::uint32_t>(type) << 30) | tri};
+    }
+    friend bool operator<(const Event& a, const Event& b) {
+        return a.pos < b.pos || (a.pos == b.pos && a.code < b.code);
+    }
+};
+
+using EventLists = std::array<std::vector<Event>, 3>;
+
+/// A voxel waiting to be built: its triangles (indices into the build input; the position in
+/// `tris` is the local index events refer to) and its sorted event lists.
+struct NodeTask {
+    Box3 voxel;
+    std::vector<std::uint32_t> tris;
+    /// Per triangle, bit k set when its (clipped) box is flat in axis k (one event there
+    /// instead of two), so that the children's event lists can be sized exactly.
+    std::vector<std::uint8_t> flat;
+    EventLists events;
+    int depth = 0;
+};
+
+/// Buffers reused from node to node by one serial build, so that a split allocates only the
+/// children's own lists.
+struct Scratch {
+    std::vector<std::uint8_t> side;
+    std::vector<std::uint32_t> remap;
+    EventLists fresh[2];
+};
+
+std::uint8_t flat_axes(const Box3& box) {
+    std::uint8_t bits = 0;
+    for (int k = 0; k < 3; ++k)
+        if (box.lo[k] == box.hi[k]) bits |= static_cast<std::uint8_t>(1u << k);
+    return bits;
+}
+
+/// Appends the events of a triangle with (clipped) box `box` and local index `tri`.
+void add_events(EventLists& events, const Box3& box, std::uint32_t tri) {
+    for (int k = 0; k < 3; ++k) {
+        if (box.lo[k] == box.hi[k]) {
+            events[k].push_back(Event::make(box.lo[k], kPlanar, tri));
+        } else {
+            events[k].push_back(Event::make(box.lo[k], kStart, tri));
+            events[k].push_back(Event::make(box.hi[k], kEnd, tri));
+        }
+    }
+}
+
+struct Split {
+    float cost = kInfinity;
+    int axis = -1;
+    float pos = 0.0f;
+    bool planar_left = false; ///< in-plane triangles go to the below (left) child
+};
+
+class Builder {
+  public:
+    Builder(const KdBuildInput& input, const KdBuildOptions& options, int depth_limit)
+        : input_(input), options_(options), depth_limit_(depth_limit) {}
+
+    /// Builds the subtree of `task` with parallel subtrees near the root.
+    KdBuildTree build(NodeTask task, bool parallel) const {
+        KdBuildTree tree;
+        Scratch scratch;
+        const Split split = find_split(task);
+        if (split.axis < 0 || !parallel || task.tris.size() < kParallelMinTriangles ||
+            task.depth >= kParallelMaxDepth) {
+            tree.nodes.emplace_back();
+            build_serial(std::move(task), split, tree, 0, scratch);
+            return tree;
+        }
+        auto [below, above] = split_task(std::move(task), split, scratch);
+        KdBuildTree tb, ta;
+        tbb::parallel_invoke([&] { tb = build(std::move(below), true); },
+                             [&] { ta = build(std::move(above), true); });
+        return join(split, std::move(tb), std::move(ta));
+    }
+
+  private:
+    // Subtrees below this size or depth are built serially by one task: deeper parallelism
+    // gains nothing on a few cores and costs a copy of the subtree per parallel level.
+    static constexpr std::size_t kParallelMinTriangles = 4096;
+    static constexpr int kParallelMaxDepth = 8;
+
+    Point3 corner(std::uint32_t tri, int c) const {
+        return input_.mesh.corner(input_.mesh_tri[tri], c);
+    }
+
+    /// The cheapest split plane of the task's voxel, or axis = -1 when a leaf is cheaper or
+    /// the depth limit is reached.
+    Split find_split(const NodeTask& task) const {
+        Split best;
+        const std::size_t n = task.tris.size();
+        const float area = task.voxel.surface_area();
+        if (n == 0 || task.depth >= depth_limit_ || !(area > 0.0f)) return best;
+        const float inv_area = 1.0f / area;
+        const Vec3 extent = task.voxel.diagonal();
+        for (int k = 0; k < 3; ++k) {
+            const float lo = task.voxel.lo[k], hi = task.voxel.hi[k];
+            if (!(lo < hi)) continue;
+            const float eu = extent[(k + 1) % 3], ev = extent[(k + 2) % 3];
+            const float cap = eu * ev, side = eu + ev;
+            const std::vector<Event>& events = task.events[k];
+            std::size_t left = 0, right = n;
+            for (std::size_t i = 0; i < events.size();) {
+                const float p = events[i].pos;
+                std::size_t ends = 0, planars = 0, starts = 0;
+                for (; i < events.size() && events[i].pos == p && events[i].type() == kEnd; ++i)
+                    ++ends;
+                for (; i < events.size() && events[i].pos == p && events[i].type() == kPlanar; ++i)
+                    ++planars;
+                for (; i < events.size() && events[i].pos == p && events[i].type() == kStart; ++i)
+                    ++starts;
+                right -= planars + ends;
+                // Planes on the voxel boundary would cut off an empty child of zero volume,
+                // which the empty bonus would make attractive forever.
+                if (lo < p && p < hi) {
+                    const float p_below = 2.0f * (cap + (p - lo) * side) * inv_area;
+                    const float p_above = 2.0f * (cap + (hi - p) * side) * inv_area;
+                    const float cost_left = cost(p_below, p_above, left + planars, right);
+                    const float cost_right = cost(p_below, p_above, left, right + planars);
+                    const bool planar_left = cost_left <= cost_right;
+                    const float c = planar_left ? cost_left : cost_right;
+                    if (c < best.cost) best = {c, k, p, planar_left};
+                }
+                left += starts + planars;
+            }
+        }
+        // Automatic termination: splitting must beat intersecting everything here.
+        if (!(best.cost <= options_.intersection_cost * static_cast<float>(n))) best.axis = -1;
+        return best;
+    }
+
+    float cost(float p_below, float p_above, std::size_t n_below, std::size_t n_above) const {
+        const float lambda = (n_below == 0 || n_above == 0) ? options_.empty_bonus : 1.0f;
+        return lambda * (options_.traversal_cost +
+                         options_.intersection_cost * (p_below * static_cast<float>(n_below) +
+                                                       p_above * static_cast<float>(n_above)));
+    }
+
+    enum Side : std::uint8_t { kBelowOnly = 0, kAboveOnly = 1, kBoth = 2 };
+
+    /// Splits the task's triangles and events into the two children's (steps 2 and 3).
+    std::pair<NodeTask, NodeTask> split_task(NodeTask task, const Split& split,
+                                             Scratch& scratch) const {
+        const std::size_t n = task.tris.size();
+        std::vector<std::uint8_t>& side = scratch.side;
+        side.assign(n, kBoth);
+        for (const Event& e : task.events[split.axis]) {
+            if (e.type() == kEnd && e.pos <= split.pos) {
+                side[e.tri()] = kBelowOnly;
+            } else if (e.type() == kStart && e.pos >= split.pos) {
+                side[e.tri()] = kAboveOnly;
+            } else if (e.type() == kPlanar) {
+                const bool below = e.pos < split.pos || (e.pos == split.pos && split.planar_left);
+                side[e.tri()] = below ? kBelowOnly : kAboveOnly;
+            }
+        }
+
+        std::array<NodeTask, 2> child;
+        std::size_t one_sided[3] = {0, 0, 0};
+        for (std::uint8_t s : side)
+            ++one_sided[s];
+        for (int c = 0; c < 2; ++c) {
+            child[c].voxel = task.voxel;
+            child[c].depth = task.depth + 1;
+            child[c].tris.reserve(one_sided[c] + one_sided[kBoth]);
+            child[c].flat.reserve(one_sided[c] + one_sided[kBoth]);
+        }
+        child[kBelowOnly].voxel.hi[split.axis] = split.pos;
+        child[kAboveOnly].voxel.lo[split.axis] = split.pos;
+
+        // New local indices, in parent order so that renumbering keeps the event order; the
+        // straddling triangles get fresh events from their clipped boxes.
+        std::vector<std::uint32_t>& remap = scratch.remap;
+        remap.resize(n);
+        std::size_t kept[2][3] = {};
+        for (std::uint32_t t = 0; t < n; ++t) {
+            const std::uint32_t tri = task.tris[t];
+            if (side[t] != kBoth) {
+                NodeTask& c = child[side[t]];
+                remap[t] = static_cast<std::uint32_t>(c.tris.size());
+                c.tris.push_back(tri);
+                c.flat.push_back(task.flat[t]);
+                for (int k = 0; k < 3; ++k)
+                    kept[side[t]][k] += (task.flat[t] >> k & 1u) ? 1 : 2;
+                continue;
+            }
+            const Point3 a = corner(tri, 0), b = corner(tri, 1), c = corner(tri, 2);
+            Box3 boxes[2] = {clip_triangle_to_box(a, b, c, child[0].voxel),
+                             clip_triangle_to_box(a, b, c, child[1].voxel)};
+            if (boxes[0].empty() && boxes[1].empty()) {
+                // Only possible through rounding for a triangle touching the voxel; keep it
+                // on both sides rather than lose it.
+                Box3 tri_box;
+                for (const Point3& p : {a, b, c})
+                    tri_box.extend(p);
+                for (int s = 0; s < 2; ++s)
+                    boxes[s] = intersection(tri_box, child[s].voxel);
+            }
+            for (int s = 0; s < 2; ++s) {
+                if (boxes[s].empty()) continue;
+                const auto local = static_cast<std::uint32_t>(child[s].tris.size());
+                add_events(scratch.fresh[s], boxes[s], local);
+                child[s].tris.push_back(tri);
+                child[s].flat.push_back(flat_axes(boxes[s]));
+            }
+        }
+
+        // Per axis: the kept events (renumbered, still sorted) at the front of the child's
+        // exact-size list, then the sorted fresh events merged in from the back.
+        for (int k = 0; k < 3; ++k) {
+            std::size_t fill[2] = {0, 0};
+            for (int s = 0; s < 2; ++s)
+                child[s].events[k].resize(kept[s][k] + scratch.fresh[s][k].size());
+            for (const Event& e : task.events[k]) {
+                const std::uint32_t t = e.tri();
+                if (side[t] == kBoth) continue;
+                child[side[t]].events[k][fill[side[t]]++] = {e.pos, (e.code & ~Event::kTriMask) |
+                                                                        remap[t]};
+            }
+            std::vector<Event>().swap(task.events[k]); // release the parent's list early
+            for (int s = 0; s < 2; ++s) {
+                std::vector<Event>& fresh = scratch.fresh[s][k];
+                std::sort(fresh.begin(), fresh.end());
+                merge_from_back(child[s].events[k], kept[s][k], fresh);
+                fresh.clear();
+            }
+        }
+        return {std::move(child[0]), std::move(child[1])};
+    }
+
+    /// out[0, kept) and `fresh` are sorted; out has room for both. Merges fresh in, from the
+    /// back, so that nothing is copied twice.
+    static void merge_from_back(std::vector<Event>& out, std::size_t kept,
+                                const std::vector<Event>& fresh) {
+        std::size_t i = kept, j = fresh.size(), w = out.size();
+        while (j > 0) {
+            if (i > 0 && fresh[j - 1] < out[i - 1])
+                out[--w] = out[--i];
+            else
+                out[--w] = fresh[--j];
+        }
+    }
+
+    /// Builds the subtree of `task` into tree.nodes[slot] and nodes appended after it.
+    void build_serial(NodeTask task, const Split& split, KdBuildTree& tree, std::size_t slot,
+                      Scratch& scratch) const {
+        if (split.axis < 0) {
+            KdBuildNode& leaf = tree.nodes[slot];
+            leaf.first = static_cast<std::uint32_t>(tree.prims.size());
+            leaf.count = static_cast<std::uint32_t>(task.tris.size());
+            tree.prims.insert(tree.prims.end(), task.tris.begin(), task.tris.end());
+            return;
+        }
+        auto [below, above] = split_task(std::move(task), split, scratch);
+        const auto below_slot = static_cast<std::uint32_t>(tree.nodes.size());
+        tree.nodes.resize(tree.nodes.size() + 2);
+        tree.nodes[slot] = {
+            static_cast<std::uint32_t>(split.axis), split.pos, below_slot, below_slot + 1, 0, 0};
+        const Split below_split = find_split(below);
+        build_serial(std::move(below), below_split, tree, below_slot, scratch);
+        const Split above_split = find_split(above);
+        build_serial(std::move(above), above_split, tree, below_slot + 1, scratch);
+    }
+
+    /// The tree with an inner root for `split` over the subtrees `below` and `above`.
+    static KdBuildTree join(const Split& split, KdBuildTree below, KdBuildTree above) {
+        KdBuildTree tree;
+        tree.nodes.reserve(1 + below.nodes.size() + above.nodes.size());
+        tree.prims.reserve(below.prims.size() + above.prims.size());
+        const auto below_base = std::uint32_t{1};
+        const auto above_base = static_cast<std::uint32_t>(1 + below.nodes.size());
+        tree.nodes.push_back(
+            {static_cast<std::uint32_t>(split.axis), split.pos, below_base, above_base, 0, 0});
+        const auto append = [&tree](const KdBuildTree& sub, std::uint32_t base) {
+            const auto prim_base = static_cast<std::uint32_t>(tree.prims.size());
+            for (KdBuildNode node : sub.nodes) {
+                if (node.axis == KdBuildNode::kLeaf) {
+                    node.first += prim_base;
+                } else {
+                    node.below += base;
+                    node.above += base;
+                }
+                tree.nodes.push_back(node);
+            }
+            tree.prims.insert(tree.prims.end(), sub.prims.begin(), sub.prims.end());
+        };
+        append(below, below_base);
+        append(above, above_base);
+        return tree;
+    }
+
+    const KdBuildInput& input_;
+    const KdBuildOptions& options_;
+    int depth_limit_;
+};
+
+/// The root task: every triangle with its box and the three event lists, sorted once.
+NodeTask root_task(const KdBuildInput& input, const Box3& bounds, bool parallel) {
+    NodeTask task;
+    task.voxel = bounds;
+    const std::size_t n = input.mesh_tri.size();
+    task.tris.resize(n);
+    task.flat.resize(n);
+    for (int k = 0; k < 3; ++k)
+        task.events[k].reserve(2 * n);
+    for (std::uint32_t t = 0; t < n; ++t) {
+        task.tris[t] = t;
+        Box3 box;
+        for (int c = 0; c < 3; ++c)
+            box.extend(input.mesh.corner(input.mesh_tri[t], c));
+        task.flat[t] = flat_axes(box);
+        add_events(task.events, box, t);
+    }
+    const auto sort_axis = [&task](int k) {
+        std::sort(task.events[k].begin(), task.events[k].end());
+    };
+    if (parallel) {
+        tbb::parallel_invoke([&] { sort_axis(0); }, [&] { sort_axis(1); }, [&] { sort_axis(2); });
+    } else {
+        for (int k = 0; k < 3; ++k)
+            sort_axis(k);
+    }
+    return task;
+}
+
+} // namespace
+
+int kd_depth_limit(std::size_t triangle_count, const KdBuildOptions& options) {
+    if (options.max_depth > 0) return std::min(options.max_depth, kKdMaxDepth);
+    const double n = static_cast<double>(std::max<std::size_t>(triangle_count, 1));
+    return std::min(static_cast<int>(std::lround(8.0 + 1.3 * std::log2(n))), kKdMaxDepth);
+}
+
+KdBuildTree build_kd_tree(const KdBuildInput& input, const Box3& bounds,
+                          const KdBuildOptions& options) {
+    const int depth_limit = kd_depth_limit(input.mesh_tri.size(), options);
+    const Builder builder(input, options, depth_limit);
+    if (options.threads == 1) return builder.build(root_task(input, bounds, false), false);
+    const int threads = options.threads > 0 ? options.threads : tbb::task_arena::automatic;
+    tbb::task_arena arena(threads);
+    return arena.execute([&] { return builder.build(root_task(input, bounds, true), true); });
+}
+
+} // namespace kdpack::detail

@@ -1,0 +1,67 @@
+// Internal interfaces between the kd-tree build stages:
+//   kd_build_events.cpp  event-sweep SAH builder  -> KdBuildTree (pointer-free, child indices)
+//   kd_clip.cpp          perfect-split clipping of a triangle to a voxel
+//   kd_flatten.cpp       KdBuildTree -> 8-byte KdNodes + leaf-ordered triangle blocks
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "kdpack/box.hpp"
+#include "kdpack/kd_build.hpp"
+#include "kdpack/kd_node.hpp"
+#include "kdpack/mesh.hpp"
+#include "kdpack/simd/aligned_vector.hpp"
+#include "kdpack/triangle_accel.hpp"
+
+namespace kdpack::detail {
+
+/// One node of the builder's output. Leaves have axis == kLeaf and hold
+/// prims[first, first + count) of the KdBuildTree.
+struct KdBuildNode {
+    static constexpr std::uint32_t kLeaf = 3;
+    std::uint32_t axis = kLeaf;
+    float split = 0.0f;
+    std::uint32_t below = 0, above = 0; ///< child indices (inner nodes)
+    std::uint32_t first = 0, count = 0; ///< reference range (leaves)
+};
+
+/// A built tree before flattening: node 0 is the root; leaf references are indices into the
+/// triangle list given to build_kd_tree.
+struct KdBuildTree {
+    std::vector<KdBuildNode> nodes;
+    std::vector<std::uint32_t> prims;
+};
+
+/// The input triangles of a build: triangle i has corners mesh.corner(mesh_tri[i], 0..2).
+struct KdBuildInput {
+    MeshView mesh;
+    std::span<const std::uint32_t> mesh_tri;
+};
+
+/// Depth limit for `triangle_count` triangles under `options` (see KdBuildOptions::max_depth).
+int kd_depth_limit(std::size_t triangle_count, const KdBuildOptions& options);
+
+/// Wald & Havran's O(N log N) SAH build with perfect splits over the triangles of `input`,
+/// inside the voxel `bounds` (their bounding box). Deterministic for any options.threads.
+KdBuildTree build_kd_tree(const KdBuildInput& input, const Box3& bounds,
+                          const KdBuildOptions& options);
+
+/// Bounding box of the part of triangle (a, b, c) inside `voxel`, rounded outwards to float
+/// and intersected with `voxel`; empty when the triangle misses the voxel. Computed in double
+/// (Sutherland-Hodgman against the six planes), so a triangle lying in a plane keeps a flat box.
+Box3 clip_triangle_to_box(Point3 a, Point3 b, Point3 c, const Box3& voxel);
+
+/// Flattens `tree` (built over `tris`, inside `bounds`) into 8-byte nodes, with the children of
+/// every inner node as an adjacent pair in depth-first order, and the leaf triangles into
+/// k-uniform blocks in leaf order. Fills the tree-shape fields of `report` (nodes, leaves,
+/// depths, references, blocks, SAH cost, bytes). Throws kdpack::Error (invalid_argument) when
+/// an index does not fit the node's 30-bit field.
+template <int M>
+void flatten_kd_tree(const KdBuildTree& tree, std::span<const PrecomputedTriangle> tris,
+                     const Box3& bounds, const KdBuildOptions& options,
+                     AlignedVector<KdNode>& nodes, TriangleBlockVector<M>& blocks,
+                     KdBuildReport& report);
+
+} // namespace kdpack::detail

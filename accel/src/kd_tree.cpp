@@ -1,0 +1,57 @@
+// KdTree::build: validation and precomputation, the event-sweep build, flattening, report.
+#include <chrono>
+#include <cmath>
+#include <vector>
+
+#include "kd_build_tree.hpp"
+#include "kdpack/error.hpp"
+#include "kdpack/kd_tree.hpp"
+
+namespace kdpack {
+namespace {
+
+void validate(const KdBuildOptions& o) {
+    const auto fail = [](const char* what) { throw Error(ErrorCode::invalid_argument, what); };
+    if (!(std::isfinite(o.traversal_cost) && o.traversal_cost >= 0.0f))
+        fail("KdBuildOptions::traversal_cost must be finite and >= 0");
+    if (!(std::isfinite(o.intersection_cost) && o.intersection_cost > 0.0f))
+        fail("KdBuildOptions::intersection_cost must be finite and > 0");
+    if (!(o.empty_bonus > 0.0f && o.empty_bonus <= 1.0f))
+        fail("KdBuildOptions::empty_bonus must lie in (0, 1]");
+    if (o.max_depth < 0) fail("KdBuildOptions::max_depth must be >= 0 (0 = automatic)");
+    if (o.threads < 0) fail("KdBuildOptions::threads must be >= 0 (0 = automatic)");
+}
+
+} // namespace
+
+KdTree KdTree::build(const MeshView& mesh, const KdBuildOptions& options) {
+    const auto start = std::chrono::steady_clock::now();
+    validate(options);
+    KdTree tree;
+    const std::vector<PrecomputedTriangle> tris = precompute_mesh(mesh, &tree.report_.triangles);
+    // Event codes keep a 30-bit local triangle index.
+    if (tris.size() > KdNode::kMaxField)
+        throw Error(ErrorCode::invalid_argument, "kd-tree: more than 2^30 - 1 valid triangles");
+
+    std::vector<std::uint32_t> mesh_tri(tris.size());
+    for (std::size_t i = 0; i < tris.size(); ++i) {
+        mesh_tri[i] = tris[i].prim;
+        for (int c = 0; c < 3; ++c)
+            tree.bounds_.extend(mesh.corner(tris[i].prim, c));
+    }
+    tree.report_.max_depth_limit = detail::kd_depth_limit(tris.size(), options);
+
+    detail::KdBuildTree built;
+    if (tris.empty()) {
+        built.nodes.emplace_back(); // one empty leaf
+    } else {
+        built = detail::build_kd_tree({mesh, mesh_tri}, tree.bounds_, options);
+    }
+    detail::flatten_kd_tree<kBlockWidth>(built, tris, tree.bounds_, options, tree.nodes_,
+                                         tree.blocks_, tree.report_);
+    tree.report_.build_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return tree;
+}
+
+} // namespace kdpack

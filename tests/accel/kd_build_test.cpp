@@ -1,0 +1,377 @@
+// kd-tree build: structural invariants, coverage (every triangle is referenced by every leaf
+// it overlaps, and only by those), determinism across thread counts, reports, bad input.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <set>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "kd_test_support.hpp"
+#include "kdpack/error.hpp"
+
+namespace kdpack {
+namespace {
+
+using test::TestMesh;
+
+// --- exact triangle / box overlap (separating axes, Akenine-Moeller 2001), in double -------
+
+using V3 = std::array<double, 3>;
+
+V3 sub(const V3& a, const V3& b) {
+    return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+}
+V3 cross3(const V3& a, const V3& b) {
+    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+double dot3(const V3& a, const V3& b) {
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+/// Whether the triangle and the box [center - half, center + half] share a point.
+bool triangle_overlaps_box(const std::array<V3, 3>& tri, const V3& center, const V3& half) {
+    std::array<V3, 3> v;
+    for (int i = 0; i < 3; ++i)
+        v[i] = sub(tri[i], center);
+    const auto separated = [&](const V3& axis) {
+        const double len = dot3(axis, axis);
+        if (len < 1e-30) return false; // degenerate axis: no information
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        for (const V3& p : v) {
+            const double d = dot3(axis, p);
+            lo = std::min(lo, d);
+            hi = std::max(hi, d);
+        }
+        const double r = half[0] * std::fabs(axis[0]) + half[1] * std::fabs(axis[1]) +
+                         half[2] * std::fabs(axis[2]);
+        return lo > r || hi < -r;
+    };
+    const std::array<V3, 3> edges = {sub(v[1], v[0]), sub(v[2], v[1]), sub(v[0], v[2])};
+    for (int k = 0; k < 3; ++k) {
+        V3 unit{0, 0, 0};
+        unit[k] = 1;
+        if (separated(unit)) return false;
+        for (const V3& e : edges)
+            if (separated(cross3(unit, e))) return false;
+    }
+    return !separated(cross3(edges[0], edges[1]));
+}
+
+/// The box grown (margin > 0) or shrunk (margin < 0) by |margin| on every side; a side that
+/// would invert stays at zero width.
+std::pair<V3, V3> center_half(const Box3& box, double margin) {
+    V3 c, h;
+    for (int k = 0; k < 3; ++k) {
+        c[k] = 0.5 * (double(box.lo[k]) + double(box.hi[k]));
+        h[k] = std::max(0.0, 0.5 * (double(box.hi[k]) - double(box.lo[k])) + margin);
+    }
+    return {c, h};
+}
+
+std::array<V3, 3> corners(const MeshView& mesh, std::uint32_t prim) {
+    std::array<V3, 3> tri;
+    for (int c = 0; c < 3; ++c) {
+        const Point3 p = mesh.corner(prim, c);
+        tri[c] = {p.x, p.y, p.z};
+    }
+    return tri;
+}
+
+struct LeafInfo {
+    Box3 voxel;
+    std::vector<std::uint32_t> prims;
+};
+
+/// Checks the structure of `tree` and returns its leaves in depth-first order.
+std::vector<LeafInfo> check_structure(const KdTree& tree) {
+    std::vector<LeafInfo> leaves;
+    std::vector<int> seen(tree.nodes().size(), 0);
+    std::uint32_t next_block = 0;
+    test::walk_tree(tree, [&](std::uint32_t index, const KdNode& node, const Box3& voxel, int) {
+        ++seen[index];
+        if (!node.is_leaf()) {
+            EXPECT_LT(voxel.lo[node.axis()], node.split()) << "node " << index;
+            EXPECT_GT(voxel.hi[node.axis()], node.split()) << "node " << index;
+            return;
+        }
+        // Leaves own consecutive runs of blocks, in depth-first order.
+        EXPECT_EQ(node.first_block(), next_block) << "leaf " << index;
+        next_block = node.first_block() + node.block_count();
+        LeafInfo leaf{voxel, {}};
+        for (std::uint32_t b = node.first_block(); b < next_block && b < tree.blocks().size();
+             ++b) {
+            const KdTree::Block& block = tree.blocks()[b];
+            EXPECT_LT(block.k, 3u);
+            // Real lanes first, then padding that names no primitive.
+            EXPECT_NE(block.valid_mask, 0u);
+            EXPECT_EQ(block.valid_mask & (block.valid_mask + 1), 0u);
+            for (int lane = 0; lane < KdTree::kBlockWidth; ++lane) {
+                if (block.valid_mask & (1u << lane)) {
+                    EXPECT_EQ(block.lane(lane).k, block.k);
+                    leaf.prims.push_back(block.prim[lane]);
+                } else {
+                    EXPECT_EQ(block.prim[lane], kInvalidPrim);
+                }
+            }
+        }
+        std::vector<std::uint32_t> sorted = leaf.prims;
+        std::sort(sorted.begin(), sorted.end());
+        EXPECT_EQ(std::adjacent_find(sorted.begin(), sorted.end()), sorted.end())
+            << "leaf " << index << " references a triangle twice";
+        leaves.push_back(std::move(leaf));
+    });
+    EXPECT_EQ(next_block, tree.blocks().size());
+    for (std::size_t i = 0; i < seen.size(); ++i)
+        EXPECT_EQ(seen[i], 1) << "node " << i;
+    return leaves;
+}
+
+/// Every inner node has a non-empty leaf below it.
+void expect_no_empty_inner_nodes(const KdTree& tree) {
+    const auto nodes = tree.nodes();
+    std::vector<std::size_t> refs(nodes.size(), 0);
+    // Children always come after their parent, so one backward pass sums subtrees.
+    for (std::size_t i = nodes.size(); i-- > 0;) {
+        const KdNode& node = nodes[i];
+        if (node.is_leaf()) {
+            for (std::uint32_t b = 0; b < node.block_count(); ++b)
+                refs[i] += tree.blocks()[node.first_block() + b].count();
+        } else {
+            ASSERT_GT(node.below_child(), i);
+            refs[i] = refs[node.below_child()] + refs[node.below_child() + 1];
+            EXPECT_GT(refs[i], 0u) << "inner node " << i << " has only empty leaves below";
+        }
+    }
+}
+
+/// Coverage: a leaf references exactly the triangles that overlap it: every triangle that
+/// overlaps the leaf's voxel shrunk by `eps` is referenced, and every referenced triangle
+/// overlaps the voxel grown by `eps` (perfect splits drop the others).
+void expect_exact_coverage(const TestMesh& mesh, const KdTree& tree,
+                           const std::vector<LeafInfo>& leaves) {
+    const MeshView view = mesh.view();
+    const Box3 bounds = tree.bounds();
+    const double eps = 1e-5 * length(bounds.diagonal());
+    const std::vector<PrecomputedTriangle> tris = precompute_mesh(view, nullptr);
+    std::vector<Box3> boxes(tris.size());
+    for (std::size_t i = 0; i < tris.size(); ++i)
+        for (int c = 0; c < 3; ++c)
+            boxes[i].extend(view.corner(tris[i].prim, c));
+    std::size_t missing = 0, spurious = 0;
+    for (const LeafInfo& leaf : leaves) {
+        const std::set<std::uint32_t> referenced(leaf.prims.begin(), leaf.prims.end());
+        const auto [c_in, h_in] = center_half(leaf.voxel, -eps);
+        const auto [c_out, h_out] = center_half(leaf.voxel, eps);
+        for (std::size_t i = 0; i < tris.size(); ++i) {
+            if (intersection(boxes[i], leaf.voxel).empty() && !referenced.count(tris[i].prim))
+                continue;
+            const std::array<V3, 3> tri = corners(view, tris[i].prim);
+            const bool is_ref = referenced.count(tris[i].prim) > 0;
+            if (!is_ref && triangle_overlaps_box(tri, c_in, h_in) && ++missing <= 5)
+                ADD_FAILURE() << mesh.name << ": triangle " << tris[i].prim
+                              << " overlaps a leaf that does not reference it";
+            if (is_ref && !triangle_overlaps_box(tri, c_out, h_out) && ++spurious <= 5)
+                ADD_FAILURE() << mesh.name << ": triangle " << tris[i].prim
+                              << " is referenced by a leaf it does not touch";
+        }
+    }
+    EXPECT_EQ(missing, 0u);
+    EXPECT_EQ(spurious, 0u);
+}
+
+void expect_report_consistent(const KdTree& tree, std::size_t kept) {
+    const KdBuildReport& r = tree.report();
+    EXPECT_EQ(r.triangles.kept, kept);
+    EXPECT_EQ(r.nodes, tree.nodes().size());
+    EXPECT_EQ(r.nodes, 2 * r.leaves - 1); // every inner node has two children
+    EXPECT_LE(r.empty_leaves, r.leaves);
+    EXPECT_EQ(r.blocks, tree.blocks().size());
+    EXPECT_LE(r.max_depth, r.max_depth_limit);
+    EXPECT_LE(r.max_depth_limit, kKdMaxDepth);
+    EXPECT_GE(r.references, kept); // every triangle is referenced at least once
+    std::size_t lanes = 0;
+    for (const KdTree::Block& b : tree.blocks())
+        lanes += b.count();
+    EXPECT_EQ(lanes, r.references);
+    EXPECT_EQ(r.bytes, r.nodes * sizeof(KdNode) + r.blocks * sizeof(KdTree::Block));
+    EXPECT_GT(r.sah_cost, 0.0);
+    EXPECT_GE(r.build_seconds, 0.0);
+}
+
+std::vector<TestMesh> small_scenes() {
+    return {test::random_soup(3000, 1), test::icosphere(3), test::cube_grid(5),
+            test::flat_soup(500, 2), test::sliver_soup(400, 3)};
+}
+
+TEST(KdBuild, StructureCoverageAndReport) {
+    for (const TestMesh& mesh : small_scenes()) {
+        SCOPED_TRACE(mesh.name);
+        const KdTree tree = KdTree::build(mesh.view());
+        const std::vector<LeafInfo> leaves = check_structure(tree);
+        expect_no_empty_inner_nodes(tree);
+        expect_exact_coverage(mesh, tree, leaves);
+        expect_report_consistent(tree, mesh.triangle_count());
+        EXPECT_GT(tree.report().leaves, 1u) << "the scene should have been split";
+    }
+}
+
+TEST(KdBuild, PerfectSplitsBeatBoxClassification) {
+    // Long slivers cross many voxels diagonally: their boxes overlap far more leaves than the
+    // triangles themselves, so the coverage test above would fail without clipping. Here we
+    // only check the effect is visible in the reference count.
+    const TestMesh mesh = test::sliver_soup(400, 3);
+    const KdTree tree = KdTree::build(mesh.view());
+    const std::vector<LeafInfo> leaves = check_structure(tree);
+    std::size_t box_overlaps = 0;
+    const MeshView view = mesh.view();
+    for (const LeafInfo& leaf : leaves)
+        for (std::uint32_t t = 0; t < mesh.triangle_count(); ++t) {
+            Box3 box;
+            for (int c = 0; c < 3; ++c)
+                box.extend(view.corner(t, c));
+            const Box3 o = intersection(box, leaf.voxel);
+            if (!o.empty() && o.diagonal().x * o.diagonal().y * o.diagonal().z > 0.0f)
+                ++box_overlaps;
+        }
+    EXPECT_LT(tree.report().references, box_overlaps / 2);
+}
+
+bool same_tree(const KdTree& a, const KdTree& b) {
+    const auto na = a.nodes(), nb = b.nodes();
+    const auto ba = a.blocks(), bb = b.blocks();
+    return na.size() == nb.size() && ba.size() == bb.size() &&
+           std::memcmp(na.data(), nb.data(), na.size_bytes()) == 0 &&
+           std::memcmp(ba.data(), bb.data(), ba.size_bytes()) == 0;
+}
+
+TEST(KdBuild, DeterministicAcrossThreadCounts) {
+    // Big enough for parallel subtrees (the builder goes parallel above 4096 triangles).
+    const TestMesh mesh = test::random_soup(60000, 7);
+    KdBuildOptions serial;
+    serial.threads = 1;
+    const KdTree reference = KdTree::build(mesh.view(), serial);
+    for (int threads : {2, 0}) {
+        KdBuildOptions options;
+        options.threads = threads;
+        const KdTree tree = KdTree::build(mesh.view(), options);
+        EXPECT_TRUE(same_tree(reference, tree)) << "threads = " << threads;
+    }
+    // And a rebuild with the same options gives the same tree.
+    EXPECT_TRUE(same_tree(reference, KdTree::build(mesh.view(), serial)));
+}
+
+TEST(KdBuild, OptionsChangeTheTree) {
+    const TestMesh mesh = test::random_soup(3000, 11);
+    const KdTree standard = KdTree::build(mesh.view());
+    KdBuildOptions shallow;
+    shallow.max_depth = 3;
+    const KdTree limited = KdTree::build(mesh.view(), shallow);
+    EXPECT_EQ(limited.report().max_depth_limit, 3);
+    EXPECT_LE(limited.report().max_depth, 3);
+    EXPECT_LT(limited.report().nodes, standard.report().nodes);
+    KdBuildOptions costly_steps;
+    costly_steps.traversal_cost = 1000.0f;
+    EXPECT_LT(KdTree::build(mesh.view(), costly_steps).report().nodes, standard.report().nodes);
+    // The automatic depth limit is round(8 + 1.3 log2 N).
+    EXPECT_EQ(standard.report().max_depth_limit,
+              static_cast<int>(std::lround(8.0 + 1.3 * std::log2(3000.0))));
+    KdBuildOptions deep;
+    deep.max_depth = 1000;
+    EXPECT_EQ(KdTree::build(mesh.view(), deep).report().max_depth_limit, kKdMaxDepth);
+}
+
+TEST(KdBuild, DegenerateTrianglesAreExcludedAndCounted) {
+    TestMesh mesh = test::random_soup(200, 5);
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    mesh.add_triangle({0, 0, 0}, {1, 1, 1}, {2, 2, 2});                   // collinear
+    mesh.add_triangle({0.5f, 0.5f, 0.5f}, {0.5f, 0.5f, 0.5f}, {1, 0, 0}); // repeated vertex
+    mesh.add_triangle({nan, 0, 0}, {1, 0, 0}, {0, 1, 0});
+    mesh.add_triangle({kInfinity, 0, 0}, {1, 0, 0}, {0, 1, 0});
+    const KdTree tree = KdTree::build(mesh.view());
+    const KdBuildReport& r = tree.report();
+    EXPECT_EQ(r.triangles.input, 204u);
+    EXPECT_EQ(r.triangles.kept, 200u);
+    EXPECT_EQ(r.triangles.zero_area, 2u);
+    EXPECT_EQ(r.triangles.non_finite, 2u);
+    for (const KdTree::Block& b : tree.blocks())
+        for (int lane = 0; lane < KdTree::kBlockWidth; ++lane)
+            if (b.valid_mask & (1u << lane)) {
+                EXPECT_LT(b.prim[lane], 200u);
+            }
+    // The NaN/Inf vertices do not leak into the bounds.
+    EXPECT_TRUE(is_finite(tree.bounds().lo) && is_finite(tree.bounds().hi));
+}
+
+TEST(KdBuild, EmptyScenesGiveEmptyTrees) {
+    TestMesh degenerate;
+    degenerate.add_triangle({0, 0, 0}, {1, 0, 0}, {2, 0, 0});
+    for (const TestMesh& mesh : {TestMesh{}, degenerate}) {
+        const KdTree tree = KdTree::build(mesh.view());
+        EXPECT_EQ(tree.report().nodes, 1u);
+        EXPECT_EQ(tree.report().leaves, 1u);
+        EXPECT_EQ(tree.report().empty_leaves, 1u);
+        EXPECT_EQ(tree.blocks().size(), 0u);
+        EXPECT_TRUE(tree.bounds().empty());
+        EXPECT_EQ(tree.report().bytes_per_triangle, 0.0);
+    }
+}
+
+TEST(KdBuild, SingleTriangle) {
+    TestMesh mesh;
+    mesh.add_triangle({0, 0, 0}, {1, 0, 0}, {0, 1, 0}); // flat box: z extent 0
+    const KdTree tree = KdTree::build(mesh.view());
+    const std::vector<LeafInfo> leaves = check_structure(tree);
+    expect_exact_coverage(mesh, tree, leaves);
+    expect_report_consistent(tree, 1);
+}
+
+void expect_error(const MeshView& mesh, const KdBuildOptions& options, ErrorCode code) {
+    try {
+        (void)KdTree::build(mesh, options);
+        ADD_FAILURE() << "no error";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.code(), code) << e.what();
+    }
+}
+
+TEST(KdBuild, BadMeshesAreErrors) {
+    TestMesh mesh = test::random_soup(10, 1);
+    TestMesh out_of_range = mesh;
+    out_of_range.indices[4] = static_cast<std::uint32_t>(mesh.positions.size() / 3);
+    expect_error(out_of_range.view(), {}, ErrorCode::invalid_mesh);
+    TestMesh ragged = mesh;
+    ragged.indices.pop_back();
+    expect_error(ragged.view(), {}, ErrorCode::invalid_mesh);
+    TestMesh ragged_positions = mesh;
+    ragged_positions.positions.push_back(0.0f);
+    expect_error(ragged_positions.view(), {}, ErrorCode::invalid_mesh);
+}
+
+TEST(KdBuild, BadOptionsAreErrors) {
+    const TestMesh mesh = test::random_soup(10, 1);
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    const auto with = [](auto edit) {
+        KdBuildOptions o;
+        edit(o);
+        return o;
+    };
+    for (const KdBuildOptions& o : {
+             with([](KdBuildOptions& o) { o.traversal_cost = -1.0f; }),
+             with([&](KdBuildOptions& o) { o.traversal_cost = nan; }),
+             with([](KdBuildOptions& o) { o.intersection_cost = 0.0f; }),
+             with([](KdBuildOptions& o) { o.intersection_cost = kInfinity; }),
+             with([](KdBuildOptions& o) { o.empty_bonus = 0.0f; }),
+             with([](KdBuildOptions& o) { o.empty_bonus = 1.5f; }),
+             with([&](KdBuildOptions& o) { o.empty_bonus = nan; }),
+             with([](KdBuildOptions& o) { o.max_depth = -1; }),
+             with([](KdBuildOptions& o) { o.threads = -2; }),
+         })
+        expect_error(mesh.view(), o, ErrorCode::invalid_argument);
+}
+
+} // namespace
+} // namespace kdpack
