@@ -5,7 +5,16 @@ add_library(kdpack_accel STATIC
   src/kd_flatten.cpp
   src/kd_traverse.cpp
   src/kd_tree.cpp
+  src/scene.cpp
+  src/stream.cpp
+  src/isa/scene_sse4.cpp
+  src/isa/scene_avx2.cpp
+  src/isa/scene_avx512.cpp
 )
+# Packet traversal: one TU per ISA with that ISA's flags.
+foreach(isa sse4 avx2 avx512)
+  kdpack_isa_sources(${isa} src/isa/scene_${isa}.cpp)
+endforeach()
 add_library(kdpack::accel ALIAS kdpack_accel)
 set_target_properties(kdpack_accel PROPERTIES EXPORT_NAME accel OUTPUT_NAME kdpack_accel)
 target_include_directories(kdpack_accel PUBLIC

@@ -1,3 +1,5 @@
 kdpack_add_test(kd_node_test SOURCES kd_node_test.cpp LIBS kdpack::accel LABELS "accel;fast")
 kdpack_add_test(kd_build_test SOURCES kd_build_test.cpp LIBS kdpack::accel LABELS "accel")
 kdpack_add_test(kd_traverse_test SOURCES kd_traverse_test.cpp LIBS kdpack::accel LABELS "accel")
+kdpack_add_test(packet_test SOURCES packet_test.cpp LIBS kdpack::accel kdpack::support
+                LABELS "accel")
