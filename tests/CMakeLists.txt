@@ -20,7 +20,7 @@ function(kdpack_add_test name)
                        ENVIRONMENT "KDPACK_SCENES_DIR=${KDPACK_SCENES_DIR}")
 endfunction()
 
-foreach(area kernels simd accel reliability package examples)
+foreach(area kernels simd accel reliability package examples support)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

@@ -1,0 +1,20 @@
+# kdpack::support: scene loading, procedural scenes, cameras, ray workloads and the Embree
+# adapter. Used by tests, benchmarks and examples; the core library never links it.
+find_package(assimp CONFIG REQUIRED)
+find_package(ZLIB REQUIRED)
+
+add_library(kdpack_support STATIC
+  src/gzip.cpp
+  src/mesh_io.cpp
+  src/assimp_import.cpp
+  src/off_reader.cpp
+  src/ply_reader.cpp
+)
+add_library(kdpack::support ALIAS kdpack_support)
+target_include_directories(kdpack_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(kdpack_support PUBLIC kdpack::kdpack PRIVATE assimp::assimp ZLIB::ZLIB
+                      kdpack_warnings)
+# shared_scene() falls back to <source>/../shared/scenes/ply when KDPACK_SCENES_DIR is unset.
+set_source_files_properties(src/mesh_io.cpp PROPERTIES
+  COMPILE_DEFINITIONS "KDPACK_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")

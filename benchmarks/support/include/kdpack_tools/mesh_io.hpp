@@ -1,0 +1,51 @@
+// Triangle meshes loaded from files, for tools, benchmarks and tests (never the core library).
+//
+// load_mesh() reads OBJ, PLY (ascii and binary), OFF, glTF/GLB and the gzip'd version of each
+// (`name.ply.gz`, ...). Everything is turned into one flat, indexed triangle list: polygons are
+// triangulated, every mesh of a multi-mesh file is appended with its node transform applied,
+// and vertex and triangle order are kept (no vertex welding), so triangle counts match the
+// table in ../shared/scenes/README.md. Any problem with a file -- missing, empty, truncated,
+// malformed, binary garbage, indices out of range, no triangles -- is reported as
+// kdpack::Error(ErrorCode::io) whose message starts with the path. See docs/scenes.md.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "kdpack/box.hpp"
+#include "kdpack/mesh.hpp"
+
+namespace kdpack::tools {
+
+/// An owning indexed triangle mesh: x,y,z floats per vertex and 3 vertex indices per triangle.
+struct Mesh {
+    std::string name;                   ///< file stem ("bunny") or procedural generator name
+    std::vector<float> positions;       ///< 3 floats per vertex
+    std::vector<std::uint32_t> indices; ///< 3 indices per triangle
+
+    /// A non-owning view for builders; valid while the mesh lives and is not resized.
+    MeshView view() const { return {positions, indices}; }
+    /// Bounds of all vertices (non-finite coordinates are ignored); empty for an empty mesh.
+    Box3 bounds() const;
+    std::size_t triangle_count() const { return indices.size() / 3; }
+    std::size_t vertex_count() const { return positions.size() / 3; }
+};
+
+/// Loads a triangle mesh from `path` (format chosen by extension: .obj .ply .off .gltf .glb,
+/// each optionally followed by .gz). Throws kdpack::Error(ErrorCode::io) on any failure.
+Mesh load_mesh(const std::filesystem::path& path);
+
+/// One line with the name, triangle and vertex counts and the bounds, for logs and tools.
+std::string describe(const Mesh& mesh);
+
+/// The path of a shared benchmark mesh such as "bunny.ply.gz": looked up in $KDPACK_SCENES_DIR
+/// (set by ctest), then in <source dir>/../shared/scenes/ply. nullopt when neither holds it,
+/// so that tests can GTEST_SKIP with a visible reason.
+std::optional<std::filesystem::path> shared_scene(std::string_view file_name);
+
+} // namespace kdpack::tools

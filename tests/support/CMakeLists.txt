@@ -1,0 +1,6 @@
+find_package(ZLIB REQUIRED)
+
+kdpack_add_test(mesh_io_test SOURCES mesh_io_test.cpp LIBS kdpack::support ZLIB::ZLIB
+                LABELS "support;fast")
+kdpack_add_test(shared_scenes_test SOURCES shared_scenes_test.cpp LIBS kdpack::support
+                LABELS "support;fast")
