@@ -50,3 +50,14 @@ endif()
 
 kdpack_add_test(dispatch_test SOURCES dispatch_test.cpp LIBS kdpack::kernels
                 LABELS "vectorization;simd;fast")
+
+# Watertight kernels (Woop, Benthin & Wald 2013): the scalar reference, and the SIMD shapes
+# instantiated per ISA in watertight_<isa>.cpp against it, bit for bit.
+kdpack_add_test(watertight_equivalence_test SOURCES watertight_equivalence_test.cpp
+                watertight_sse4.cpp watertight_avx2.cpp watertight_avx512.cpp
+                LIBS kdpack::kernels LABELS "vectorization;simd" TIMEOUT 120)
+set_property(SOURCE watertight_equivalence_test.cpp APPEND PROPERTY COMPILE_OPTIONS
+             -ffp-contract=off)
+foreach(isa sse4 avx2 avx512)
+  kdpack_isa_sources(${isa} watertight_${isa}.cpp)
+endforeach()
