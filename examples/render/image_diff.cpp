@@ -3,10 +3,38 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <stdexcept>
 #include <vector>
 
 namespace kdpack::render {
+
+namespace {
+
+// A lone differing pixel is invisible in a 512 x 512 picture: draw a yellow ring of radius
+// 3 around each one, on pixels that do not differ themselves.
+void ring_differences(Image& picture, const std::vector<std::uint8_t>& a,
+                      const std::vector<std::uint8_t>& b) {
+    const auto differs = [&](int x, int y) {
+        const std::size_t i = 3 * (std::size_t(y) * picture.width + x);
+        return std::memcmp(&a[i], &b[i], 3) != 0;
+    };
+    constexpr int kRadius = 3;
+    for (int y = 0; y < picture.height; ++y)
+        for (int x = 0; x < picture.width; ++x) {
+            if (!differs(x, y)) continue;
+            for (int dy = -kRadius; dy <= kRadius; ++dy)
+                for (int dx = -kRadius; dx <= kRadius; ++dx) {
+                    const int px = x + dx, py = y + dy;
+                    const bool on_ring = std::max(std::abs(dx), std::abs(dy)) == kRadius;
+                    if (on_ring && px >= 0 && py >= 0 && px < picture.width &&
+                        py < picture.height && !differs(px, py))
+                        picture.at(px, py) = {1.0f, 0.85f, 0.0f};
+                }
+        }
+}
+
+} // namespace
 
 ImageDiff compare_images(const Image& a, const Image& b) {
     if (a.width != b.width || a.height != b.height)
@@ -35,6 +63,7 @@ ImageDiff compare_images(const Image& a, const Image& b) {
         // Even a one-level difference must be visible: start at half brightness.
         out = {0.5f + 0.5f * std::min(1.0f, largest / 64.0f), 0.0f, 0.0f};
     }
+    ring_differences(diff.picture, bytes_a, bytes_b);
     return diff;
 }
 

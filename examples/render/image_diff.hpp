@@ -12,8 +12,8 @@ struct ImageDiff {
     std::size_t differing = 0;        ///< pixels whose 8-bit values differ in any channel
     std::size_t differing_over_8 = 0; ///< ... by more than 8 of 255 levels
     int max_difference = 0;           ///< largest channel difference, in 8-bit levels
-    /// Dimmed grey copy of `a` with every differing pixel in red, brighter for larger
-    /// differences (display values).
+    /// Dimmed grey copy of `a` with every differing pixel in red (brighter for larger
+    /// differences) inside a yellow square ring, so single pixels can be found.
     Image picture;
 };
 

@@ -3,17 +3,20 @@
 // renders ambient occlusion plus a point light, writes a PNG and prints time and rays/s.
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <exception>
+#include <optional>
 #include <string>
 
 #include "debug_views.hpp"
+#include "embree_backend.hpp"
+#include "image_diff.hpp"
 #include "interim_support.hpp"
 #include "kdpack/scene.hpp"
 #include "kdpack_backend.hpp"
 #include "kdpack_tools/mesh_io.hpp"
 #include "options.hpp"
 #include "png_output.hpp"
-#include "progress.hpp"
 #include "render_loop.hpp"
 
 namespace kdpack::render {
@@ -47,16 +50,7 @@ InterimCamera parse_camera(const std::string& text) {
     return InterimCamera::look_at({v[0], v[1], v[2]}, {v[3], v[4], v[5]}, {0, 1, 0}, v[6]);
 }
 
-int run(const RenderOptions& options) {
-    auto start = std::chrono::steady_clock::now();
-    const tools::Mesh mesh = tools::load_mesh(options.scene);
-    std::printf("scene: %s (loaded in %.2f s)\n", tools::describe(mesh).c_str(),
-                seconds_since(start));
-    start = std::chrono::steady_clock::now();
-    const Scene scene(mesh.view());
-    std::printf("kdpack build: %.2f s, isa %s\n", seconds_since(start),
-                std::string(isa_name(scene.isa())).c_str());
-
+RenderJob make_job(const RenderOptions& options, const tools::Mesh& mesh) {
     const Box3 bounds = mesh.bounds();
     const float diagonal = length(bounds.diagonal());
     RenderJob job;
@@ -71,7 +65,7 @@ int run(const RenderOptions& options) {
     job.threads = options.threads;
     job.view = options.view;
     job.lighting.ao_samples = options.ao_samples;
-    job.lighting.ao_radius = 0.05f * diagonal;
+    job.lighting.ao_radius = 0.05f * diagonal; // as the benchmark's AO workload
     job.lighting.ray_offset = 1e-4f * diagonal;
     job.lighting.shadows = options.light == LightKind::point;
     // Point light: above the middle of the scene, under the ceiling of interiors (y is up
@@ -79,25 +73,96 @@ int run(const RenderOptions& options) {
     job.lighting.light = options.light == LightKind::point
                              ? bounds.center() + Vec3{0.0f, 0.4f * bounds.diagonal().y, 0.0f}
                              : job.camera.eye;
+    return job;
+}
 
+std::filesystem::path with_suffix(const std::filesystem::path& path, const char* suffix) {
+    std::filesystem::path out = path;
+    out.replace_filename(path.stem().string() + suffix + path.extension().string());
+    return out;
+}
+
+void render_steps(const Scene& scene, const RenderJob& job, const std::filesystem::path& out) {
+    StepSummary summary;
+    write_png(out, render_step_heat_map(scene, job, summary));
+    std::printf("steps (inner nodes + leaves) per pixel: min %llu, mean %.1f, max %llu; "
+                "colours: 0 black .. %llu yellow (99th percentile); %.3f s -> %s\n",
+                static_cast<unsigned long long>(summary.min), summary.mean,
+                static_cast<unsigned long long>(summary.max),
+                static_cast<unsigned long long>(summary.scale), summary.seconds, out.c_str());
+}
+
+RenderResult render_to(const RenderJob& job, const TraceBackend& backend, bool progress,
+                       const std::filesystem::path& out) {
+    RenderResult result = render(job, backend, progress);
+    write_png(out, result.image);
+    print_result(result, backend.name(), out);
+    return result;
+}
+
+// Why two renders differ: pixels whose primary rays found different triangles (edge ties,
+// rounding at silhouettes) against pixels that agree there but whose shadow/AO rays did not.
+void print_diff(const RenderResult& a, const RenderResult& b, const std::filesystem::path& out) {
+    const ImageDiff diff = compare_images(a.image, b.image);
+    write_png(out, diff.picture);
+    std::size_t prim_differs = 0, prim_differs_in_diff = 0;
+    const std::vector<std::uint8_t> bytes_a = encode_srgb8(a.image),
+                                    bytes_b = encode_srgb8(b.image);
+    for (std::size_t i = 0; i < a.primary_prims.size(); ++i) {
+        if (a.primary_prims[i] == b.primary_prims[i]) continue;
+        ++prim_differs;
+        if (std::memcmp(&bytes_a[3 * i], &bytes_b[3 * i], 3) != 0) ++prim_differs_in_diff;
+    }
+    std::printf("diff: %zu of %zu pixels differ (%.4f %%), %zu by more than 8/255, max %d/255 "
+                "-> %s\n",
+                diff.differing, diff.pixels, 100.0 * diff.differing / double(diff.pixels),
+                diff.differing_over_8, diff.max_difference, out.c_str());
+    std::printf("diff: %zu pixels have a different primary triangle (%zu of them differ in "
+                "colour); the other %zu differing pixels differ in shadow/AO rays only\n",
+                prim_differs, prim_differs_in_diff, diff.differing - prim_differs_in_diff);
+}
+
+int run(const RenderOptions& options) {
+    if (options.scene.empty())
+        throw std::invalid_argument("--scene is required for now (the built-in scene comes "
+                                    "with the support library)");
+    auto start = std::chrono::steady_clock::now();
+    const tools::Mesh mesh = tools::load_mesh(options.scene);
+    std::printf("scene: %s (loaded in %.2f s)\n", tools::describe(mesh).c_str(),
+                seconds_since(start));
+    const RenderJob job = make_job(options, mesh);
+    const bool use_kdpack = options.backend == BackendKind::kdpack || options.diff;
+    const bool use_embree = options.backend == BackendKind::embree || options.diff;
+
+    std::optional<Scene> scene;
+    if (use_kdpack) {
+        start = std::chrono::steady_clock::now();
+        scene.emplace(mesh.view());
+        std::printf("kdpack build: %.2f s, isa %s\n", seconds_since(start),
+                    std::string(isa_name(scene->isa())).c_str());
+    }
     if (options.view == View::steps) {
-        StepSummary summary;
-        const Image image = render_step_heat_map(scene, job, summary);
-        write_png(options.output, image);
-        std::printf("steps (inner nodes + leaves) per pixel: min %llu, mean %.1f, max %llu; "
-                    "colours: 0 black .. %llu yellow (99th percentile); %.3f s -> %s\n",
-                    static_cast<unsigned long long>(summary.min), summary.mean,
-                    static_cast<unsigned long long>(summary.max),
-                    static_cast<unsigned long long>(summary.scale), summary.seconds,
-                    options.output.c_str());
+        render_steps(*scene, job, options.output);
         return 0;
     }
-    const KdpackBackend kdpack(scene);
-    const std::size_t tiles = std::size_t((job.width + 15) / 16) * ((job.height + 15) / 16);
-    Progress progress("kdpack", tiles, options.progress);
-    const RenderResult result = render(job, kdpack, progress);
-    write_png(options.output, result.image);
-    print_result(result, kdpack.name(), options.output);
+    std::optional<EmbreeBackend> embree;
+    if (use_embree) {
+        start = std::chrono::steady_clock::now();
+        embree.emplace(mesh);
+        std::printf("embree build: %.2f s (HIGH quality, ROBUST)\n", seconds_since(start));
+    }
+    if (!options.diff) {
+        if (scene)
+            render_to(job, KdpackBackend(*scene), options.progress, options.output);
+        else
+            render_to(job, *embree, options.progress, options.output);
+        return 0;
+    }
+    const RenderResult ours =
+        render_to(job, KdpackBackend(*scene), options.progress, options.output);
+    const RenderResult theirs =
+        render_to(job, *embree, options.progress, with_suffix(options.output, "-embree"));
+    print_diff(ours, theirs, with_suffix(options.output, "-diff"));
     return 0;
 }
 

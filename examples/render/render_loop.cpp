@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "kdpack_tools/random.hpp"
+#include "progress.hpp"
 
 namespace kdpack::render {
 
@@ -179,17 +180,22 @@ void normalize_depth(Image& image) {
 
 } // namespace
 
-RenderResult render(const RenderJob& job, const TraceBackend& backend, Progress& progress) {
+RenderResult render(const RenderJob& job, const TraceBackend& backend, bool show_progress) {
     RenderResult result;
     result.image = Image(job.width, job.height);
     result.image.linear = job.view == View::shaded;
     result.primary_prims.assign(std::size_t(job.width) * job.height, kInvalidPrim);
     const int tiles_x = (job.width + kTile - 1) / kTile;
     const int tiles_y = (job.height + kTile - 1) / kTile;
+    Progress progress(std::string(backend.name()), std::size_t(tiles_x) * tiles_y, show_progress);
     std::atomic<std::uint64_t> primary{0}, secondary{0};
     const auto start = std::chrono::steady_clock::now();
+    // Work items are rows of tiles: enough of them to balance two threads, few enough that
+    // each item's scratch buffers are allocated rarely.
     parallel_for_tiles(
-        std::size_t(tiles_x) * tiles_y, 1, job.threads, [&](std::size_t begin, std::size_t end) {
+        std::size_t(tiles_x) * tiles_y, tiles_x, job.threads,
+        [&](std::size_t begin, std::size_t end) {
+            enable_ftz_daz(); // both backends trace with denormals flushed (Embree's advice)
             TileRenderer renderer(job, backend, result);
             for (std::size_t t = begin; t < end; ++t) {
                 const int tx = int(t % tiles_x), ty = int(t / tiles_x);

@@ -12,7 +12,6 @@
 #include "interim_support.hpp"
 #include "kdpack_tools/mesh_io.hpp"
 #include "options.hpp"
-#include "progress.hpp"
 #include "shading.hpp"
 
 namespace kdpack::render {
@@ -40,6 +39,8 @@ struct RenderResult {
     double seconds = 0.0;             ///< wall time of the tracing and shading
 };
 
-RenderResult render(const RenderJob& job, const TraceBackend& backend, Progress& progress);
+/// Renders `job` with `backend`; draws a progress bar on stderr if `show_progress` and the
+/// render takes over a second.
+RenderResult render(const RenderJob& job, const TraceBackend& backend, bool show_progress);
 
 } // namespace kdpack::render

@@ -42,6 +42,9 @@ SurfacePoint surface_at(const tools::Mesh& mesh, const Ray& ray, const Hit& hit,
     // up to rounding, whatever the ray's length.
     point.position = affine(a, b, c, hit.u, hit.v);
     Vec3 n = normalize(cross(b - a, c - a));
+    // A sliver whose cross product underflows still gets hit; face the eye rather than
+    // hand NaN rays to the backends (Embree asserts on them).
+    if (!is_finite(n)) n = -normalize(ray.direction);
     if (dot(n, ray.direction) > 0.0f) n = -n;
     point.normal = n;
     const Vec3 to_light = lighting.light - point.position;
