@@ -14,22 +14,17 @@
 
 #include <gtest/gtest.h>
 
-#include "kd_test_support.hpp"
 #include "kdpack/scene.hpp"
 #include "kdpack_tools/mesh_io.hpp"
+#include "scene_test_support.hpp"
 
 namespace kdpack {
 namespace {
 
 using test::BruteForce;
+using test::hits_at;
+using test::runnable_isas;
 using test::TestMesh;
-
-std::vector<Isa> runnable_isas() {
-    std::vector<Isa> isas;
-    for (Isa isa : kAllIsas)
-        if (isa_supported(isa)) isas.push_back(isa);
-    return isas;
-}
 
 /// Pinhole camera rays in tiles of tile_w x tile_h pixels, tile by tile, so that consecutive
 /// runs of tile_w * tile_h rays are the coherent packets a renderer would trace.
@@ -124,13 +119,6 @@ void fail(Tally& tally, const std::string& label, std::size_t ray, const Ray& r,
         ADD_FAILURE() << label << " ray " << ray << " o=(" << r.origin.x << "," << r.origin.y << ","
                       << r.origin.z << ") d=(" << r.direction.x << "," << r.direction.y << ","
                       << r.direction.z << ") window=[" << r.tmin << "," << r.tmax << "]: " << what;
-}
-
-/// Whether `prim` is hit by `ray` at exactly t (a true tie with the expected prim).
-bool hits_at(const BruteForce& reference, std::uint32_t prim, const Ray& ray, float t) {
-    const PrecomputedTriangle* tri = reference.find(prim);
-    Hit hit;
-    return tri != nullptr && intersect(*tri, ray, hit) && hit.t == t;
 }
 
 /// Traces `rays` W at a time as packets (closest hit and occlusion) and checks every lane
