@@ -9,6 +9,7 @@ add_library(kdpack_support STATIC
   src/assimp_import.cpp
   src/off_reader.cpp
   src/ply_reader.cpp
+  src/procedural.cpp
 )
 add_library(kdpack::support ALIAS kdpack_support)
 target_include_directories(kdpack_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -4,3 +4,5 @@ kdpack_add_test(mesh_io_test SOURCES mesh_io_test.cpp LIBS kdpack::support ZLIB:
                 LABELS "support;fast")
 kdpack_add_test(shared_scenes_test SOURCES shared_scenes_test.cpp LIBS kdpack::support
                 LABELS "support;fast")
+kdpack_add_test(procedural_test SOURCES procedural_test.cpp LIBS kdpack::support
+                LABELS "support;fast")
