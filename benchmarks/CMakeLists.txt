@@ -12,3 +12,9 @@ if(KDPACK_BUILD_TESTS)
   set_tests_properties(kernel_benchmark_validation PROPERTIES LABELS "benchmark"
                        FAIL_REGULAR_EXPRESSION "ERROR OCCURRED" TIMEOUT 60)
 endif()
+
+# kd-tree build statistics, cost-constant comparisons and build scaling (docs/kdtree.md).
+if(TARGET kdpack_support)
+  add_executable(kdpack-build-stats kd_build_stats.cpp)
+  target_link_libraries(kdpack-build-stats PRIVATE kdpack::kdpack kdpack::support kdpack_warnings)
+endif()

@@ -312,8 +312,6 @@ class Builder {
     /// The tree with an inner root for `split` over the subtrees `below` and `above`.
     static KdBuildTree join(const Split& split, KdBuildTree below, KdBuildTree above) {
         KdBuildTree tree;
-        tree.nodes.reserve(1 + below.nodes.size() + above.nodes.size());
-        tree.prims.reserve(below.prims.size() + above.prims.size());
         const auto below_base = std::uint32_t{1};
         const auto above_base = static_cast<std::uint32_t>(1 + below.nodes.size());
         tree.nodes.push_back(

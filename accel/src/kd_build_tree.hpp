@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <span>
 #include <vector>
 
@@ -28,10 +29,11 @@ struct KdBuildNode {
 };
 
 /// A built tree before flattening: node 0 is the root; leaf references are indices into the
-/// triangle list given to build_kd_tree.
+/// triangle list given to build_kd_tree. Deques, because both grow to millions of entries one
+/// node at a time and a vector's reallocations were a measurable part of the build.
 struct KdBuildTree {
-    std::vector<KdBuildNode> nodes;
-    std::vector<std::uint32_t> prims;
+    std::deque<KdBuildNode> nodes;
+    std::deque<std::uint32_t> prims;
 };
 
 /// The input triangles of a build: triangle i has corners mesh.corner(mesh_tri[i], 0..2).

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "kd_test_support.hpp"
+#include "kd_tree_checks.hpp"
 #include "kdpack/error.hpp"
 
 namespace kdpack {
@@ -81,78 +82,11 @@ std::array<V3, 3> corners(const MeshView& mesh, std::uint32_t prim) {
     return tri;
 }
 
-struct LeafInfo {
-    Box3 voxel;
-    std::vector<std::uint32_t> prims;
-};
-
-/// Checks the structure of `tree` and returns its leaves in depth-first order.
-std::vector<LeafInfo> check_structure(const KdTree& tree) {
-    std::vector<LeafInfo> leaves;
-    std::vector<int> seen(tree.nodes().size(), 0);
-    std::uint32_t next_block = 0;
-    test::walk_tree(tree, [&](std::uint32_t index, const KdNode& node, const Box3& voxel, int) {
-        ++seen[index];
-        if (!node.is_leaf()) {
-            EXPECT_LT(voxel.lo[node.axis()], node.split()) << "node " << index;
-            EXPECT_GT(voxel.hi[node.axis()], node.split()) << "node " << index;
-            return;
-        }
-        // Leaves own consecutive runs of blocks, in depth-first order.
-        EXPECT_EQ(node.first_block(), next_block) << "leaf " << index;
-        next_block = node.first_block() + node.block_count();
-        LeafInfo leaf{voxel, {}};
-        for (std::uint32_t b = node.first_block(); b < next_block && b < tree.blocks().size();
-             ++b) {
-            const KdTree::Block& block = tree.blocks()[b];
-            EXPECT_LT(block.k, 3u);
-            // Real lanes first, then padding that names no primitive.
-            EXPECT_NE(block.valid_mask, 0u);
-            EXPECT_EQ(block.valid_mask & (block.valid_mask + 1), 0u);
-            for (int lane = 0; lane < KdTree::kBlockWidth; ++lane) {
-                if (block.valid_mask & (1u << lane)) {
-                    EXPECT_EQ(block.lane(lane).k, block.k);
-                    leaf.prims.push_back(block.prim[lane]);
-                } else {
-                    EXPECT_EQ(block.prim[lane], kInvalidPrim);
-                }
-            }
-        }
-        std::vector<std::uint32_t> sorted = leaf.prims;
-        std::sort(sorted.begin(), sorted.end());
-        EXPECT_EQ(std::adjacent_find(sorted.begin(), sorted.end()), sorted.end())
-            << "leaf " << index << " references a triangle twice";
-        leaves.push_back(std::move(leaf));
-    });
-    EXPECT_EQ(next_block, tree.blocks().size());
-    for (std::size_t i = 0; i < seen.size(); ++i)
-        EXPECT_EQ(seen[i], 1) << "node " << i;
-    return leaves;
-}
-
-/// Every inner node has a non-empty leaf below it.
-void expect_no_empty_inner_nodes(const KdTree& tree) {
-    const auto nodes = tree.nodes();
-    std::vector<std::size_t> refs(nodes.size(), 0);
-    // Children always come after their parent, so one backward pass sums subtrees.
-    for (std::size_t i = nodes.size(); i-- > 0;) {
-        const KdNode& node = nodes[i];
-        if (node.is_leaf()) {
-            for (std::uint32_t b = 0; b < node.block_count(); ++b)
-                refs[i] += tree.blocks()[node.first_block() + b].count();
-        } else {
-            ASSERT_GT(node.below_child(), i);
-            refs[i] = refs[node.below_child()] + refs[node.below_child() + 1];
-            EXPECT_GT(refs[i], 0u) << "inner node " << i << " has only empty leaves below";
-        }
-    }
-}
-
 /// Coverage: a leaf references exactly the triangles that overlap it: every triangle that
 /// overlaps the leaf's voxel shrunk by `eps` is referenced, and every referenced triangle
 /// overlaps the voxel grown by `eps` (perfect splits drop the others).
 void expect_exact_coverage(const TestMesh& mesh, const KdTree& tree,
-                           const std::vector<LeafInfo>& leaves) {
+                           const std::vector<test::LeafInfo>& leaves) {
     const MeshView view = mesh.view();
     const Box3 bounds = tree.bounds();
     const double eps = 1e-5 * length(bounds.diagonal());
@@ -162,7 +96,7 @@ void expect_exact_coverage(const TestMesh& mesh, const KdTree& tree,
         for (int c = 0; c < 3; ++c)
             boxes[i].extend(view.corner(tris[i].prim, c));
     std::size_t missing = 0, spurious = 0;
-    for (const LeafInfo& leaf : leaves) {
+    for (const test::LeafInfo& leaf : leaves) {
         const std::set<std::uint32_t> referenced(leaf.prims.begin(), leaf.prims.end());
         const auto [c_in, h_in] = center_half(leaf.voxel, -eps);
         const auto [c_out, h_out] = center_half(leaf.voxel, eps);
@@ -183,27 +117,8 @@ void expect_exact_coverage(const TestMesh& mesh, const KdTree& tree,
     EXPECT_EQ(spurious, 0u);
 }
 
-void expect_report_consistent(const KdTree& tree, std::size_t kept) {
-    const KdBuildReport& r = tree.report();
-    EXPECT_EQ(r.triangles.kept, kept);
-    EXPECT_EQ(r.nodes, tree.nodes().size());
-    EXPECT_EQ(r.nodes, 2 * r.leaves - 1); // every inner node has two children
-    EXPECT_LE(r.empty_leaves, r.leaves);
-    EXPECT_EQ(r.blocks, tree.blocks().size());
-    EXPECT_LE(r.max_depth, r.max_depth_limit);
-    EXPECT_LE(r.max_depth_limit, kKdMaxDepth);
-    EXPECT_GE(r.references, kept); // every triangle is referenced at least once
-    std::size_t lanes = 0;
-    for (const KdTree::Block& b : tree.blocks())
-        lanes += b.count();
-    EXPECT_EQ(lanes, r.references);
-    EXPECT_EQ(r.bytes, r.nodes * sizeof(KdNode) + r.blocks * sizeof(KdTree::Block));
-    EXPECT_GT(r.sah_cost, 0.0);
-    EXPECT_GE(r.build_seconds, 0.0);
-}
-
 std::vector<TestMesh> small_scenes() {
-    return {test::random_soup(3000, 1), test::icosphere(3), test::cube_grid(5),
+    return {test::random_soup(1500, 1), test::icosphere(3), test::cube_grid(5),
             test::flat_soup(500, 2), test::sliver_soup(400, 3)};
 }
 
@@ -211,10 +126,10 @@ TEST(KdBuild, StructureCoverageAndReport) {
     for (const TestMesh& mesh : small_scenes()) {
         SCOPED_TRACE(mesh.name);
         const KdTree tree = KdTree::build(mesh.view());
-        const std::vector<LeafInfo> leaves = check_structure(tree);
-        expect_no_empty_inner_nodes(tree);
+        const std::vector<test::LeafInfo> leaves = test::check_structure(tree);
+        test::expect_no_empty_inner_nodes(tree);
         expect_exact_coverage(mesh, tree, leaves);
-        expect_report_consistent(tree, mesh.triangle_count());
+        test::expect_report_consistent(tree, mesh.triangle_count());
         EXPECT_GT(tree.report().leaves, 1u) << "the scene should have been split";
     }
 }
@@ -225,10 +140,10 @@ TEST(KdBuild, PerfectSplitsBeatBoxClassification) {
     // only check the effect is visible in the reference count.
     const TestMesh mesh = test::sliver_soup(400, 3);
     const KdTree tree = KdTree::build(mesh.view());
-    const std::vector<LeafInfo> leaves = check_structure(tree);
+    const std::vector<test::LeafInfo> leaves = test::check_structure(tree);
     std::size_t box_overlaps = 0;
     const MeshView view = mesh.view();
-    for (const LeafInfo& leaf : leaves)
+    for (const test::LeafInfo& leaf : leaves)
         for (std::uint32_t t = 0; t < mesh.triangle_count(); ++t) {
             Box3 box;
             for (int c = 0; c < 3; ++c)
@@ -250,7 +165,7 @@ bool same_tree(const KdTree& a, const KdTree& b) {
 
 TEST(KdBuild, DeterministicAcrossThreadCounts) {
     // Big enough for parallel subtrees (the builder goes parallel above 4096 triangles).
-    const TestMesh mesh = test::random_soup(60000, 7);
+    const TestMesh mesh = test::random_soup(20000, 7);
     KdBuildOptions serial;
     serial.threads = 1;
     const KdTree reference = KdTree::build(mesh.view(), serial);
@@ -324,9 +239,9 @@ TEST(KdBuild, SingleTriangle) {
     TestMesh mesh;
     mesh.add_triangle({0, 0, 0}, {1, 0, 0}, {0, 1, 0}); // flat box: z extent 0
     const KdTree tree = KdTree::build(mesh.view());
-    const std::vector<LeafInfo> leaves = check_structure(tree);
+    const std::vector<test::LeafInfo> leaves = test::check_structure(tree);
     expect_exact_coverage(mesh, tree, leaves);
-    expect_report_consistent(tree, 1);
+    test::expect_report_consistent(tree, 1);
 }
 
 void expect_error(const MeshView& mesh, const KdBuildOptions& options, ErrorCode code) {

@@ -1,0 +1,215 @@
+// kdpack-build-stats: builds the kd-tree of meshes and prints the build report as a Markdown
+// table (the table in docs/kdtree.md), optionally with single-ray trace speed, so that cost
+// constants can be compared by measurement. With --scaling it builds growing procedural
+// scenes and prints time / (N log2 N), which stays flat for an O(N log N) build.
+//
+//   kdpack-build-stats [--kt X] [--ki X] [--bonus X] [--max-depth N] [--threads N]
+//                      [--rays N] [--scaling MAX] [--shared] [mesh files...]
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "kdpack/kd_tree.hpp"
+#include "kdpack_tools/mesh_io.hpp"
+#include "kdpack_tools/random.hpp"
+
+namespace {
+
+using namespace kdpack;
+
+struct Options {
+    KdBuildOptions build;
+    std::size_t rays = 0;
+    std::size_t scaling_max = 0;
+    std::vector<std::string> meshes;
+};
+
+[[noreturn]] void usage(const char* why) {
+    std::fprintf(stderr,
+                 "kdpack-build-stats: %s\n"
+                 "usage: kdpack-build-stats [--kt X] [--ki X] [--bonus X] [--max-depth N]\n"
+                 "       [--threads N] [--rays N] [--scaling MAX_TRIANGLES] [--shared] "
+                 "[mesh files...]\n",
+                 why);
+    std::exit(2);
+}
+
+Options parse(int argc, char** argv) {
+    Options o;
+    for (int i = 1; i < argc; ++i) {
+        const std::string_view arg = argv[i];
+        const auto value = [&]() -> const char* {
+            if (i + 1 >= argc) usage("missing value");
+            return argv[++i];
+        };
+        if (arg == "--kt")
+            o.build.traversal_cost = std::strtof(value(), nullptr);
+        else if (arg == "--ki")
+            o.build.intersection_cost = std::strtof(value(), nullptr);
+        else if (arg == "--bonus")
+            o.build.empty_bonus = std::strtof(value(), nullptr);
+        else if (arg == "--max-depth")
+            o.build.max_depth = std::atoi(value());
+        else if (arg == "--threads")
+            o.build.threads = std::atoi(value());
+        else if (arg == "--rays")
+            o.rays = std::strtoull(value(), nullptr, 10);
+        else if (arg == "--scaling")
+            o.scaling_max = std::strtoull(value(), nullptr, 10);
+        else if (arg == "--shared") {
+            for (const char* name : {"cornell_box", "teapot", "dragon_res3", "sponza-dabrovic",
+                                     "bunny", "sibenik", "dragon_res2", "conference", "dragon"}) {
+                const auto path = tools::shared_scene(std::string(name) + ".ply.gz");
+                if (path)
+                    o.meshes.push_back(path->string());
+                else
+                    std::fprintf(stderr, "skipping %s: not found\n", name);
+            }
+        } else if (arg.starts_with("--"))
+            usage("unknown option");
+        else
+            o.meshes.emplace_back(arg);
+    }
+    if (o.meshes.empty() && o.scaling_max == 0) usage("no meshes given");
+    return o;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+/// Primary rays of a pinhole camera outside the scene looking at its centre, and rays from
+/// random points inside the box in random directions (secondary-ray-like).
+std::vector<Ray> make_rays(const Box3& box, std::size_t count) {
+    std::vector<Ray> rays;
+    rays.reserve(2 * count);
+    const Vec3 diag = box.diagonal();
+    const Point3 centre = box.center();
+    const Vec3 back = normalize(Vec3{0.55f, 0.35f, 0.75f});
+    const Point3 eye = centre + back * (1.1f * length(diag));
+    const Vec3 forward = -back;
+    const Vec3 right = normalize(cross(forward, Vec3{0, 1, 0}));
+    const Vec3 up = cross(right, forward);
+    const auto side = static_cast<std::size_t>(std::sqrt(static_cast<double>(count)));
+    for (std::size_t y = 0; y < side; ++y)
+        for (std::size_t x = 0; x < side; ++x) {
+            const float u = (x + 0.5f) / side * 2.0f - 1.0f, v = (y + 0.5f) / side * 2.0f - 1.0f;
+            rays.push_back(Ray::half_line(eye, forward + right * (0.6f * u) + up * (0.6f * v)));
+        }
+    tools::Rng rng(12345);
+    for (std::size_t i = 0; i < count; ++i) {
+        const Point3 o =
+            box.lo + Vec3{diag.x * rng.uniform(), diag.y * rng.uniform(), diag.z * rng.uniform()};
+        Vec3 d;
+        do
+            d = Vec3{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)};
+        while (length_squared(d) > 1.0f || length_squared(d) < 1e-4f);
+        rays.push_back(Ray::half_line(o, d));
+    }
+    return rays;
+}
+
+/// Single-ray closest-hit throughput in Mrays/s on one thread (best of three passes), and
+/// the hit fraction.
+std::pair<double, double> trace_speed(const KdTree& tree, const std::vector<Ray>& rays) {
+    double best = 1e30;
+    std::size_t hits = 0;
+    for (int pass = 0; pass < 3; ++pass) {
+        hits = 0;
+        const auto start = std::chrono::steady_clock::now();
+        for (Ray ray : rays) {
+            Hit hit;
+            hits += tree.intersect(ray, hit);
+        }
+        best = std::min(best, seconds_since(start));
+    }
+    return {rays.size() / best * 1e-6, static_cast<double>(hits) / rays.size()};
+}
+
+void print_header(bool with_rays) {
+    std::printf("| scene | triangles | build s | nodes | leaves (empty) | depth max/avg | "
+                "refs/tri | tris/leaf | SAH cost | MB | bytes/tri |%s\n",
+                with_rays ? " Mrays/s (1 thread) | hit % |" : "");
+    std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|%s\n",
+                with_rays ? "---:|---:|" : "");
+}
+
+void print_row(const std::string& name, const KdTree& tree, const std::vector<Ray>* rays) {
+    const KdBuildReport& r = tree.report();
+    std::printf(
+        "| %s | %zu | %.2f | %zu | %zu (%zu) | %d/%.1f | %.2f | %.2f | %.1f | %.1f | %.0f |",
+        name.c_str(), r.triangles.kept, r.build_seconds, r.nodes, r.leaves, r.empty_leaves,
+        r.max_depth, r.avg_leaf_depth, r.references_per_triangle, r.triangles_per_leaf, r.sah_cost,
+        r.bytes / 1048576.0, r.bytes_per_triangle);
+    if (rays) {
+        const auto [mrays, hit_fraction] = trace_speed(tree, *rays);
+        std::printf(" %.2f | %.0f |", mrays, 100.0 * hit_fraction);
+    }
+    std::printf("\n");
+    std::fflush(stdout);
+}
+
+/// Random soup of n triangles sized to the mean spacing, so that density and overlap stay
+/// the same at every n.
+tools::Mesh scaling_soup(std::size_t n) {
+    tools::Mesh mesh;
+    mesh.name = "soup";
+    tools::Rng rng(n);
+    const float spacing = std::cbrt(1.0f / static_cast<float>(n));
+    for (std::size_t i = 0; i < n; ++i) {
+        const Point3 c{rng.uniform(), rng.uniform(), rng.uniform()};
+        for (int corner = 0; corner < 3; ++corner) {
+            const Vec3 d{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)};
+            const Point3 p = c + d * spacing;
+            mesh.positions.insert(mesh.positions.end(), {p.x, p.y, p.z});
+            mesh.indices.push_back(static_cast<std::uint32_t>(3 * i + corner));
+        }
+    }
+    return mesh;
+}
+
+void run_scaling(const Options& o) {
+    std::printf("| triangles | build s | ns per N log2 N | refs/tri | nodes |\n"
+                "|---:|---:|---:|---:|---:|\n");
+    for (std::size_t n = 1000; n <= o.scaling_max; n *= 4) {
+        const tools::Mesh mesh = scaling_soup(n);
+        const KdTree tree = KdTree::build(mesh.view(), o.build);
+        const KdBuildReport& r = tree.report();
+        const double nlogn = static_cast<double>(n) * std::log2(static_cast<double>(n));
+        std::printf("| %zu | %.3f | %.1f | %.2f | %zu |\n", n, r.build_seconds,
+                    r.build_seconds / nlogn * 1e9, r.references_per_triangle, r.nodes);
+        std::fflush(stdout);
+    }
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    const Options o = parse(argc, argv);
+    try {
+        std::printf("K_T = %g, K_I = %g, empty bonus = %g, max depth = %d (0 = auto), "
+                    "threads = %d (0 = all)\n\n",
+                    o.build.traversal_cost, o.build.intersection_cost, o.build.empty_bonus,
+                    o.build.max_depth, o.build.threads);
+        if (o.scaling_max > 0) run_scaling(o);
+        if (o.meshes.empty()) return 0;
+        print_header(o.rays > 0);
+        for (const std::string& path : o.meshes) {
+            const tools::Mesh mesh = tools::load_mesh(path);
+            const KdTree tree = KdTree::build(mesh.view(), o.build);
+            const std::vector<Ray> rays =
+                o.rays > 0 ? make_rays(tree.bounds(), o.rays) : std::vector<Ray>{};
+            print_row(mesh.name, tree, o.rays > 0 ? &rays : nullptr);
+        }
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "kdpack-build-stats: %s\n", e.what());
+        return 1;
+    }
+    return 0;
+}
