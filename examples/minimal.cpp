@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "kdpack/scene.hpp"
+#include "kdpack/kdpack.hpp"
 
 int main() {
     // A unit square at z = 0 (triangles 0 and 1) and a small triangle above it at z = 1 (2).

@@ -15,6 +15,7 @@
 #include "kdpack/scene.hpp"
 #include "kdpack_backend.hpp"
 #include "kdpack_tools/mesh_io.hpp"
+#include "kdpack_tools/procedural.hpp"
 #include "options.hpp"
 #include "png_output.hpp"
 #include "render_loop.hpp"
@@ -123,11 +124,9 @@ void print_diff(const RenderResult& a, const RenderResult& b, const std::filesys
 }
 
 int run(const RenderOptions& options) {
-    if (options.scene.empty())
-        throw std::invalid_argument("--scene is required for now (the built-in scene comes "
-                                    "with the support library)");
     auto start = std::chrono::steady_clock::now();
-    const tools::Mesh mesh = tools::load_mesh(options.scene);
+    const tools::Mesh mesh =
+        options.scene.empty() ? tools::default_scene() : tools::load_mesh(options.scene);
     std::printf("scene: %s (loaded in %.2f s)\n", tools::describe(mesh).c_str(),
                 seconds_since(start));
     const RenderJob job = make_job(options, mesh);

@@ -31,21 +31,38 @@ Vec3 cosine_hemisphere(Vec3 n, float u1, float u2) {
     return r * std::cos(phi) * t1 + r * std::sin(phi) * t2 + std::sqrt(1.0f - u1) * n;
 }
 
+double dot_double(Vec3 a, Vec3 b) {
+    return double(a.x) * b.x + double(a.y) * b.y + double(a.z) * b.z;
+}
+
 } // namespace
 
 SurfacePoint surface_at(const tools::Mesh& mesh, const Ray& ray, const Hit& hit,
                         const Lighting& lighting) {
     const std::uint32_t* tri = &mesh.indices[3 * std::size_t(hit.prim)];
     const Point3 a = vertex(mesh, tri[0]), b = vertex(mesh, tri[1]), c = vertex(mesh, tri[2]);
-    SurfacePoint point;
-    // From the barycentrics rather than O + tD: the point then lies on the triangle's plane
-    // up to rounding, whatever the ray's length.
-    point.position = affine(a, b, c, hit.u, hit.v);
     Vec3 n = normalize(cross(b - a, c - a));
     // A sliver whose cross product underflows still gets hit; face the eye rather than
     // hand NaN rays to the backends (Embree asserts on them).
     if (!is_finite(n)) n = -normalize(ray.direction);
-    if (dot(n, ray.direction) > 0.0f) n = -n;
+    SurfacePoint point;
+    // The point is recomputed from the ray and the triangle's plane, in double, rather than
+    // taken from the backend's t or barycentrics: two backends that find the same triangle
+    // then shoot bit-identical secondary rays. Grazing rays, where the plane solve is
+    // ill-conditioned, use the barycentrics instead.
+    const double denom = dot_double(n, ray.direction);
+    if (std::abs(denom) > 1e-3 * double(length(ray.direction))) {
+        const double t = (double(n.x) * (double(a.x) - ray.origin.x) +
+                          double(n.y) * (double(a.y) - ray.origin.y) +
+                          double(n.z) * (double(a.z) - ray.origin.z)) /
+                         denom;
+        point.position = {float(ray.origin.x + t * ray.direction.x),
+                          float(ray.origin.y + t * ray.direction.y),
+                          float(ray.origin.z + t * ray.direction.z)};
+    } else {
+        point.position = affine(a, b, c, hit.u, hit.v);
+    }
+    if (denom > 0.0) n = -n;
     point.normal = n;
     const Vec3 to_light = lighting.light - point.position;
     const float distance = length(to_light);
