@@ -18,3 +18,36 @@ if(TARGET kdpack_support)
   add_executable(kdpack-build-stats kd_build_stats.cpp)
   target_link_libraries(kdpack-build-stats PRIVATE kdpack::kdpack kdpack::support kdpack_warnings)
 endif()
+
+# kdpack-bench: kdpack against Embree 3 on the same rays (docs/benchmarks.md). The driver's
+# pieces form a library so that tests/bench can test them.
+if(KDPACK_WITH_EMBREE AND TARGET kdpack_support)
+  find_package(embree 3.13 CONFIG REQUIRED)
+  find_package(cxxopts CONFIG REQUIRED)
+  find_library(KDPACK_STB_LIBRARY stb REQUIRED)
+  add_library(kdpack_bench_driver STATIC
+    kdpack_bench/agreement.cpp
+    kdpack_bench/embree_build.cpp
+    kdpack_bench/embree_modes.cpp
+    kdpack_bench/interim_support.cpp
+    kdpack_bench/json_writer.cpp
+    kdpack_bench/kdpack_build.cpp
+    kdpack_bench/kdpack_modes.cpp
+    kdpack_bench/machine_info.cpp
+    kdpack_bench/options.cpp
+    kdpack_bench/pixel_order.cpp
+    kdpack_bench/preview_png.cpp
+    kdpack_bench/progress.cpp
+    kdpack_bench/report.cpp
+    kdpack_bench/scene_setup.cpp
+    kdpack_bench/timing.cpp
+    kdpack_bench/trace_mode.cpp
+    kdpack_bench/workload_bench.cpp
+    kdpack_bench/workloads.cpp
+  )
+  target_include_directories(kdpack_bench_driver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/kdpack_bench)
+  target_link_libraries(kdpack_bench_driver PUBLIC kdpack::kdpack kdpack::support embree
+                        cxxopts::cxxopts ${KDPACK_STB_LIBRARY} PRIVATE kdpack_warnings)
+  add_executable(kdpack-bench kdpack_bench/main.cpp)
+  target_link_libraries(kdpack-bench PRIVATE kdpack_bench_driver kdpack_warnings)
+endif()

@@ -20,7 +20,7 @@ function(kdpack_add_test name)
                        ENVIRONMENT "KDPACK_SCENES_DIR=${KDPACK_SCENES_DIR}")
 endfunction()
 
-foreach(area kernels simd accel reliability package examples support)
+foreach(area kernels simd accel reliability package examples support bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

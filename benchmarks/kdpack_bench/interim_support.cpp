@@ -1,0 +1,80 @@
+// TEMPORARY: see interim_support.hpp.
+#include "interim_support.hpp"
+
+#include <cmath>
+#include <pmmintrin.h>
+#include <xmmintrin.h>
+
+namespace kdpack::bench::interim {
+
+void enable_ftz_daz() {
+    _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
+    _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+}
+
+Camera Camera::look_at(Point3 eye, Point3 target, float vfov_deg) {
+    Camera c;
+    c.eye = eye;
+    c.forward = normalize(target - eye);
+    const Vec3 world_up = std::fabs(c.forward.y) > 0.99f ? Vec3{0, 0, 1} : Vec3{0, 1, 0};
+    c.right = normalize(cross(c.forward, world_up));
+    c.up = cross(c.right, c.forward);
+    c.tan_half_fov = std::tan(vfov_deg * 3.14159265f / 360.0f);
+    return c;
+}
+
+Ray Camera::ray(float px, float py, int width, int height) const {
+    const float aspect = float(width) / float(height);
+    const float sx = (2.0f * px / float(width) - 1.0f) * tan_half_fov * aspect;
+    const float sy = (1.0f - 2.0f * py / float(height)) * tan_half_fov;
+    return Ray::half_line(eye, normalize(forward + sx * right + sy * up));
+}
+
+View view_for(const std::string& stem, const Box3& b) {
+    const Vec3 d = b.hi - b.lo;
+    const Point3 c = lerp(b.lo, b.hi, 0.5f);
+    if (stem == "conference") return {{-900, 450, -900}, {800, 150, 300}, 65.0f};
+    if (stem == "sponza-dabrovic") return {{-14, 3, 0}, {10, 6, 0}, 70.0f};
+    if (stem == "sibenik") return {{-18, -10, 0}, {10, -6, 0}, 70.0f};
+    if (stem == "cornell_box") return {{278, 273, -800}, {278, 273, 0}, 39.0f};
+    return {c + Vec3{0.1f * d.x, 0.4f * d.y, 1.6f * std::max({d.x, d.y, d.z})}, c, 45.0f};
+}
+
+tools::Mesh default_scene() {
+    constexpr int n = 512;
+    tools::Mesh mesh;
+    mesh.name = "terrain-interim";
+    for (int j = 0; j <= n; ++j)
+        for (int i = 0; i <= n; ++i) {
+            const float x = float(i) / n * 100.0f, z = float(j) / n * 100.0f;
+            const float y = 6.0f * std::sin(x * 0.11f) * std::cos(z * 0.09f) +
+                            2.0f * std::sin(x * 0.53f + z * 0.31f);
+            mesh.positions.insert(mesh.positions.end(), {x, y, z});
+        }
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+            const std::uint32_t a = j * (n + 1) + i, b = a + 1, c = a + n + 1, d = c + 1;
+            mesh.indices.insert(mesh.indices.end(), {a, c, b, b, c, d});
+        }
+    return mesh;
+}
+
+Vec3 unit_normal(const tools::Mesh& mesh, std::uint32_t prim) {
+    const MeshView v = mesh.view();
+    const Point3 a = v.corner(prim, 0);
+    const Vec3 n = cross(v.corner(prim, 1) - a, v.corner(prim, 2) - a);
+    const float len = length(n);
+    return len > 0.0f ? n / len : Vec3{0, 0, 1};
+}
+
+Vec3 cosine_direction(Vec3 n, tools::Rng& rng) {
+    const float u1 = rng.uniform(), u2 = rng.uniform();
+    const float r = std::sqrt(u1), phi = 2.0f * 3.14159265f * u2;
+    const Vec3 t = std::fabs(n.x) > 0.5f ? normalize(cross(n, Vec3{0, 1, 0}))
+                                         : normalize(cross(n, Vec3{1, 0, 0}));
+    const Vec3 s = cross(n, t);
+    return normalize(r * std::cos(phi) * t + r * std::sin(phi) * s +
+                     std::sqrt(std::max(0.0f, 1.0f - u1)) * n);
+}
+
+} // namespace kdpack::bench::interim

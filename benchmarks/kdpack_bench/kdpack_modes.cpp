@@ -1,0 +1,82 @@
+#include "kdpack_modes.hpp"
+
+#include <cstdint>
+#include <span>
+
+#include "trace_loops.hpp"
+
+namespace kdpack::bench {
+
+namespace {
+
+template <int W>
+TraceMode packet_mode(const Scene& scene, bool closest_hit) {
+    const std::string name = "packet" + std::to_string(W);
+    if (closest_hit) {
+        return {
+            "kdpack", name,
+            [&scene](std::span<const Ray> rays, TraceResults& out, std::size_t b, std::size_t e) {
+                trace_packets_closest<W>(rays, out, b, e, [&](PacketSlot<W>& slot) {
+                    scene.intersect<W>(slot.rays, slot.hits, std::span<const int, W>(slot.valid));
+                });
+            }};
+    }
+    return {"kdpack", name,
+            [&scene](std::span<const Ray> rays, TraceResults& out, std::size_t b, std::size_t e) {
+                trace_packets_any<W>(rays, out, b, e, [&](PacketSlot<W>& slot) {
+                    scene.occluded<W>(slot.rays, std::span<const int, W>(slot.valid));
+                });
+            }};
+}
+
+TraceMode single_mode(const Scene& scene, bool closest_hit) {
+    if (closest_hit) {
+        return {
+            "kdpack", "single",
+            [&scene](std::span<const Ray> rays, TraceResults& out, std::size_t b, std::size_t e) {
+                trace_single_closest(rays, out, b, e,
+                                     [&](Ray& ray, Hit& hit) { return scene.intersect(ray, hit); });
+            }};
+    }
+    return {"kdpack", "single",
+            [&scene](std::span<const Ray> rays, TraceResults& out, std::size_t b, std::size_t e) {
+                trace_single_any(rays, out, b, e,
+                                 [&](const Ray& ray) { return scene.occluded(ray); });
+            }};
+}
+
+// The stream call gets the whole tile; its answers go through a per-thread buffer, as
+// Embree's rtcIntersect1M answers do.
+TraceMode stream_mode(const Scene& scene, bool closest_hit) {
+    if (closest_hit) {
+        return {
+            "kdpack", "stream",
+            [&scene](std::span<const Ray> rays, TraceResults& out, std::size_t b, std::size_t e) {
+                const std::size_t n = e - b;
+                std::span<Hit> hits = std::span(scratch<Hit>(n)).first(n);
+                scene.intersect(rays.subspan(b, n), hits);
+                for (std::size_t i = 0; i < n; ++i) {
+                    out.t[b + i] = hits[i].t;
+                    out.prim[b + i] = hits[i].prim;
+                }
+            }};
+    }
+    return {"kdpack", "stream",
+            [&scene](std::span<const Ray> rays, TraceResults& out, std::size_t b, std::size_t e) {
+                const std::size_t n = e - b;
+                std::span<std::uint8_t> occluded = std::span(scratch<std::uint8_t>(n)).first(n);
+                scene.occluded(rays.subspan(b, n), occluded);
+                for (std::size_t i = 0; i < n; ++i)
+                    out.prim[b + i] = occluded[i] != 0 ? TraceResults::kOccluded : kInvalidPrim;
+            }};
+}
+
+} // namespace
+
+std::vector<TraceMode> kdpack_modes(const Scene& scene, bool closest_hit) {
+    return {single_mode(scene, closest_hit), packet_mode<4>(scene, closest_hit),
+            packet_mode<8>(scene, closest_hit), packet_mode<16>(scene, closest_hit),
+            stream_mode(scene, closest_hit)};
+}
+
+} // namespace kdpack::bench

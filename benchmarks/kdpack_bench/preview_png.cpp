@@ -1,0 +1,59 @@
+#include "preview_png.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <vector>
+
+#include <stb/stb_image_write.h>
+
+namespace kdpack::bench {
+
+namespace {
+
+Vec3 unit_normal(const tools::Mesh& mesh, std::uint32_t prim) {
+    const MeshView view = mesh.view();
+    const Point3 a = view.corner(prim, 0);
+    const Vec3 n = cross(view.corner(prim, 1) - a, view.corner(prim, 2) - a);
+    const float len = length(n);
+    return len > 0.0f ? n / len : Vec3{0.0f, 0.0f, 1.0f};
+}
+
+std::uint8_t to_byte(float v) {
+    return static_cast<std::uint8_t>(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f);
+}
+
+} // namespace
+
+void write_preview_png(const std::string& path, int width, int height,
+                       const PrimaryWorkload& primary, const TraceResults& hits,
+                       const tools::Mesh& mesh) {
+    float near = kInfinity, far = 0.0f;
+    for (std::size_t i = 0; i < hits.size(); ++i) {
+        if (!hits.hit(i)) continue;
+        near = std::min(near, hits.t[i]);
+        far = std::max(far, hits.t[i]);
+    }
+    const float range = far > near ? far - near : 1.0f;
+    std::vector<std::uint8_t> rgb(static_cast<std::size_t>(width) * height * 3, 0);
+    for (std::size_t i = 0; i < hits.size(); ++i) {
+        std::uint8_t* px = &rgb[3 * std::size_t{primary.pixel[i]}];
+        if (!hits.hit(i)) {
+            px[0] = 40, px[1] = 44, px[2] = 56; // background
+            continue;
+        }
+        const Vec3 n = unit_normal(mesh, hits.prim[i]);
+        const Vec3 d = normalize(primary.workload.rays[i].direction);
+        const float facing = 0.35f + 0.65f * std::fabs(dot(n, d));
+        const float depth = 1.0f - 0.6f * (hits.t[i] - near) / range;
+        const float shade = facing * depth;
+        px[0] = to_byte((0.5f + 0.5f * n.x) * shade);
+        px[1] = to_byte((0.5f + 0.5f * n.y) * shade);
+        px[2] = to_byte((0.5f + 0.5f * n.z) * shade);
+    }
+    if (stbi_write_png(path.c_str(), width, height, 3, rgb.data(), width * 3) == 0)
+        throw std::runtime_error("cannot write " + path);
+}
+
+} // namespace kdpack::bench

@@ -1,0 +1,35 @@
+// One workload through every engine/mode: validate against the reference, then time.
+#pragma once
+
+#include "agreement.hpp"
+#include "embree_build.hpp"
+#include "kdpack/scene.hpp"
+#include "options.hpp"
+#include "progress.hpp"
+#include "report.hpp"
+#include "workloads.hpp"
+
+namespace kdpack::bench {
+
+/// What every workload is run with.
+struct BenchSettings {
+    const Options& options;
+    Tolerance tolerance;
+    double mismatch_limit; ///< fraction of rays (hit_mismatch + prim_mismatch) that fails a run
+};
+
+/// Name of the reference mode in reports.
+inline constexpr const char* kReferenceName = "embree/rtcIntersect1 ROBUST (HIGH)";
+
+/// The reference answers of `workload`: Embree's watertight (ROBUST) single-ray query.
+TraceResults trace_reference(const EmbreeEngine& embree, const Workload& workload,
+                             const BenchSettings& settings);
+
+/// Traces `workload` with every kdpack and Embree mode. Each mode's first run is compared
+/// with `reference` (and is the mode's warm-up); then options.reps timed runs follow. Appends
+/// the timings and the workload's agreement to `report`.
+void bench_workload(const Workload& workload, const TraceResults& reference, const Scene& kdpack,
+                    const EmbreeEngine& embree, const BenchSettings& settings,
+                    const Progress& progress, RunReport& report);
+
+} // namespace kdpack::bench

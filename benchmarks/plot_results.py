@@ -1,0 +1,153 @@
+#!/usr/bin/env python3
+"""Bar charts of kdpack-bench JSON reports.
+
+    python3 benchmarks/plot_results.py -o docs/img RESULT.json [RESULT.json ...]
+
+For every report writes OUTDIR/bench-<scene>.png: Mrays/s (median, with the min-max spread as
+error bars) of every engine/mode, grouped by workload. With two or more reports it also writes
+OUTDIR/bench-ratios.png: kdpack's fastest mode divided by Embree's fastest mode, per workload
+and scene. Needs python3-matplotlib (Debian package).
+"""
+import argparse
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")  # files only, no display
+import matplotlib.pyplot as plt  # noqa: E402
+
+ENGINE_COLOURS = {"kdpack": "tab:blue", "embree": "tab:orange"}
+
+
+def load(path):
+    with open(path, encoding="utf-8") as f:
+        report = json.load(f)
+    for key in ("scene", "results", "threads"):
+        if key not in report:
+            sys.exit(f"{path}: not a kdpack-bench report (no '{key}')")
+    return report
+
+
+def workloads(report):
+    names = []
+    for r in report["results"]:
+        if r["workload"] not in names:
+            names.append(r["workload"])
+    return names
+
+
+def modes(report):
+    """(engine, mode) pairs in report order, kdpack first."""
+    pairs = []
+    for r in report["results"]:
+        pair = (r["engine"], r["mode"])
+        if pair not in pairs:
+            pairs.append(pair)
+    return sorted(pairs, key=lambda p: p[0] != "kdpack")
+
+
+def generic_mode(mode):
+    """rtcOccluded16 and rtcIntersect16 share a bar position: the same packet width."""
+    return mode.replace("rtcOccluded", "rtcIntersect")
+
+
+def plot_report(report, out_path):
+    names = workloads(report)
+    pairs = []
+    for engine, mode in modes(report):
+        key = (engine, generic_mode(mode))
+        if key not in pairs:
+            pairs.append(key)
+    by_key = {(r["workload"], r["engine"], generic_mode(r["mode"])): r for r in report["results"]}
+    width = 0.8 / max(len(pairs), 1)
+    fig, ax = plt.subplots(figsize=(max(8, 1.1 * len(names) * len(pairs) * 0.5), 5))
+    kd_shades = plt.cm.Blues([0.45 + 0.5 * i / 5 for i in range(6)])
+    em_shades = plt.cm.Oranges([0.35 + 0.6 * i / 8 for i in range(9)])
+    kd_i = em_i = 0
+    for j, (engine, mode) in enumerate(pairs):
+        if engine == "kdpack":
+            colour = kd_shades[kd_i % len(kd_shades)]
+            kd_i += 1
+        else:
+            colour = em_shades[em_i % len(em_shades)]
+            em_i += 1
+        xs, ys, lo, hi = [], [], [], []
+        for i, w in enumerate(names):
+            r = by_key.get((w, engine, mode))
+            if r is None:
+                continue
+            xs.append(i + (j - (len(pairs) - 1) / 2) * width)
+            ys.append(r["mrays_per_s"])
+            lo.append(r["mrays_per_s"] - r.get("mrays_per_s_min", r["mrays_per_s"]))
+            hi.append(r.get("mrays_per_s_max", r["mrays_per_s"]) - r["mrays_per_s"])
+        ax.bar(xs, ys, width, yerr=[lo, hi], capsize=2, color=colour,
+               edgecolor="black", linewidth=0.3, label=f"{engine} {mode}")
+    ax.set_xticks(range(len(names)))
+    ax.set_xticklabels(names)
+    ax.set_ylabel("Mrays/s (median of repetitions, bars: min-max)")
+    scene = report["scene"]
+    status = "" if report.get("passed", True) else "  [agreement FAILED]"
+    ax.set_title(f"{scene['name']} ({scene['triangles']:,} triangles), "
+                 f"{report['threads']} threads, {report.get('isa', '?')}{status}")
+    ax.legend(fontsize=7, ncol=2)
+    ax.grid(axis="y", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(out_path, dpi=110)
+    plt.close(fig)
+
+
+def best(report, workload, engine):
+    rates = [r["mrays_per_s"] for r in report["results"]
+             if r["workload"] == workload and r["engine"] == engine]
+    return max(rates) if rates else 0.0
+
+
+def plot_ratios(reports, out_path):
+    names = []
+    for report in reports:
+        for w in workloads(report):
+            if w not in names:
+                names.append(w)
+    width = 0.8 / len(reports)
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    for j, report in enumerate(reports):
+        xs, ys = [], []
+        for i, w in enumerate(names):
+            embree = best(report, w, "embree")
+            if embree > 0:
+                xs.append(i + (j - (len(reports) - 1) / 2) * width)
+                ys.append(best(report, w, "kdpack") / embree)
+        ax.bar(xs, ys, width, label=report["scene"]["name"], edgecolor="black", linewidth=0.3)
+    ax.axhline(1.0, color="black", linewidth=0.8)
+    ax.set_xticks(range(len(names)))
+    ax.set_xticklabels(names)
+    ax.set_ylabel("kdpack best / Embree best (Mrays/s)")
+    ax.set_title("kdpack's fastest mode relative to Embree's fastest mode")
+    ax.legend(fontsize=8)
+    ax.grid(axis="y", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(out_path, dpi=110)
+    plt.close(fig)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("reports", nargs="+", help="kdpack-bench --json files")
+    parser.add_argument("-o", "--outdir", default=".", help="folder for the PNG files")
+    args = parser.parse_args()
+    os.makedirs(args.outdir, exist_ok=True)
+    reports = [load(p) for p in args.reports]
+    for report in reports:
+        path = os.path.join(args.outdir, f"bench-{report['scene']['name']}.png")
+        plot_report(report, path)
+        print(path)
+    if len(reports) > 1:
+        path = os.path.join(args.outdir, "bench-ratios.png")
+        plot_ratios(reports, path)
+        print(path)
+
+
+if __name__ == "__main__":
+    main()
