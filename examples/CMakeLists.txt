@@ -7,7 +7,6 @@ target_link_libraries(kdpack-minimal PRIVATE kdpack::kdpack kdpack_warnings)
 # kdpack-render: AO + point-light renderer, kdpack or Embree backend, debug views, PNG output.
 if(KDPACK_WITH_TOOLS AND KDPACK_WITH_EMBREE AND TARGET kdpack_support)
   find_package(cxxopts CONFIG REQUIRED)
-  find_package(embree 3.13 CONFIG REQUIRED)
   find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
   find_library(STB_LIBRARY stb REQUIRED) # libstb-dev: the library holds the implementations
   add_executable(kdpack-render
@@ -23,6 +22,6 @@ if(KDPACK_WITH_TOOLS AND KDPACK_WITH_EMBREE AND TARGET kdpack_support)
     render/progress.cpp
   )
   target_include_directories(kdpack-render PRIVATE ${STB_INCLUDE_DIR})
-  target_link_libraries(kdpack-render PRIVATE kdpack::kdpack kdpack::support cxxopts::cxxopts embree
+  target_link_libraries(kdpack-render PRIVATE kdpack::kdpack kdpack::support cxxopts::cxxopts
                         ${STB_LIBRARY} kdpack_warnings)
 endif()

@@ -1,36 +1,33 @@
-// Embree 3 as a render backend, tracing exactly the rays kdpack gets: rtcIntersect16 on the
-// primary packets (the memory layouts are identical, kdpack/packet.hpp) and rtcOccluded1M on
-// the shadow/AO stream.
+// Embree 3 as a render backend, through the support library's adapter (kdpack_tools/
+// embree_scene.hpp), tracing exactly the rays kdpack gets: rtcIntersect16 on the primary
+// packets (coherent context) and rtcOccluded1M on the shadow/AO stream (incoherent).
+// The renderer's rays are valid by construction (finite origins and directions, tmin = 0),
+// so they need no sanitize_for_embree() pass.
 #pragma once
 
-#include <vector>
-
-#include <embree3/rtcore.h>
-
 #include "backend.hpp"
-#include "kdpack_tools/mesh_io.hpp"
+#include "kdpack/mesh.hpp"
+#include "kdpack_tools/embree_scene.hpp"
 
 namespace kdpack::render {
 
 class EmbreeBackend final : public TraceBackend {
   public:
-    /// Builds an Embree scene of `mesh` (HIGH quality, ROBUST flag: watertight, like the
-    /// benchmark's agreement reference). `mesh` must outlive the backend (its index buffer is
-    /// shared). Throws std::runtime_error if Embree reports an error.
-    explicit EmbreeBackend(const tools::Mesh& mesh);
-    ~EmbreeBackend() override;
-    EmbreeBackend(const EmbreeBackend&) = delete;
-    EmbreeBackend& operator=(const EmbreeBackend&) = delete;
+    /// Builds an Embree scene of `mesh`: HIGH quality with the ROBUST (watertight) flag, the
+    /// benchmark's agreement reference, since here image quality matters more than speed.
+    /// Throws kdpack::Error if Embree reports an error.
+    explicit EmbreeBackend(const MeshView& mesh)
+        : scene_(device_, mesh, tools::EmbreeQuality::high, tools::EmbreeFlags::robust) {}
 
     std::string_view name() const override { return "embree"; }
+    double build_ms() const { return scene_.build_ms(); }
     void intersect(std::span<PrimaryPacket> packets, std::span<PrimaryHits> hits,
                    std::span<const LaneMask> masks) const override;
     void occluded(std::span<const Ray> rays, std::span<std::uint8_t> occluded) const override;
 
   private:
-    RTCDevice device_ = nullptr;
-    RTCScene scene_ = nullptr;
-    std::vector<float> vertices_; // the mesh's positions plus one float: Embree loads 16 bytes
+    tools::EmbreeDevice device_;
+    tools::EmbreeScene scene_;
 };
 
 } // namespace kdpack::render

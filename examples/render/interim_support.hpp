@@ -10,9 +10,6 @@
 #include <thread>
 #include <vector>
 
-#include <pmmintrin.h>
-#include <xmmintrin.h>
-
 #include "kdpack/box.hpp"
 #include "kdpack/ray.hpp"
 #include "kdpack/vec.hpp"
@@ -40,11 +37,6 @@ struct InterimCamera {
         return Ray::half_line(eye, normalize(forward + sx * right + sy * up));
     }
 };
-
-inline void enable_ftz_daz() {
-    _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
-    _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
-}
 
 template <class Body>
 void parallel_for_tiles(std::size_t count, std::size_t tile, int threads, Body&& body) {

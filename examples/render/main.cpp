@@ -146,9 +146,8 @@ int run(const RenderOptions& options) {
     }
     std::optional<EmbreeBackend> embree;
     if (use_embree) {
-        start = std::chrono::steady_clock::now();
-        embree.emplace(mesh);
-        std::printf("embree build: %.2f s (HIGH quality, ROBUST)\n", seconds_since(start));
+        embree.emplace(mesh.view());
+        std::printf("embree build: %.2f s (HIGH quality, ROBUST)\n", embree->build_ms() * 1e-3);
     }
     if (!options.diff) {
         if (scene)

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 
+#include "kdpack_tools/fp_mode.hpp"
 #include "kdpack_tools/random.hpp"
 #include "progress.hpp"
 
@@ -195,7 +196,7 @@ RenderResult render(const RenderJob& job, const TraceBackend& backend, bool show
     parallel_for_tiles(
         std::size_t(tiles_x) * tiles_y, tiles_x, job.threads,
         [&](std::size_t begin, std::size_t end) {
-            enable_ftz_daz(); // both backends trace with denormals flushed (Embree's advice)
+            tools::enable_ftz_daz(); // both backends trace with denormals flushed (Embree's advice)
             TileRenderer renderer(job, backend, result);
             for (std::size_t t = begin; t < end; ++t) {
                 const int tx = int(t % tiles_x), ty = int(t / tiles_x);
