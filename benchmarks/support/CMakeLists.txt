@@ -19,3 +19,11 @@ target_link_libraries(kdpack_support PUBLIC kdpack::kdpack PRIVATE assimp::assim
 # shared_scene() falls back to <source>/../shared/scenes/ply when KDPACK_SCENES_DIR is unset.
 set_source_files_properties(src/mesh_io.cpp PROPERTIES
   COMPILE_DEFINITIONS "KDPACK_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
+
+# The Embree 3 baseline adapter.
+if(KDPACK_WITH_EMBREE)
+  find_package(embree 3.13 CONFIG REQUIRED)
+  target_sources(kdpack_support PRIVATE src/embree_scene.cpp)
+  target_link_libraries(kdpack_support PUBLIC embree)
+  target_compile_definitions(kdpack_support PUBLIC KDPACK_HAS_EMBREE=1)
+endif()

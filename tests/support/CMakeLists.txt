@@ -6,3 +6,9 @@ kdpack_add_test(shared_scenes_test SOURCES shared_scenes_test.cpp LIBS kdpack::s
                 LABELS "support;fast")
 kdpack_add_test(procedural_test SOURCES procedural_test.cpp LIBS kdpack::support
                 LABELS "support;fast")
+kdpack_add_test(embree_ray_test SOURCES embree_ray_test.cpp LIBS kdpack::support
+                LABELS "support;fast")
+if(KDPACK_WITH_EMBREE)
+  kdpack_add_test(embree_scene_test SOURCES embree_scene_test.cpp LIBS kdpack::support
+                  LABELS "support;fast")
+endif()

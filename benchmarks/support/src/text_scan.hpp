@@ -63,8 +63,12 @@ class TextScanner {
         if (t.size() > 1 && t[0] == '+') t.remove_prefix(1); // from_chars rejects a plus sign
         T value{};
         const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), value);
-        if (ec != std::errc{} || end != t.data() + t.size())
-            fail("'" + std::string(t.substr(0, 32)) + "' is not a valid " + expected);
+        if (ec != std::errc{} || end != t.data() + t.size()) {
+            // Appended piecewise: GCC 12 warns falsely (-Wrestrict, PR 105651) on "'" + string.
+            std::string message(1, '\'');
+            message.append(t.substr(0, 32)).append("' is not a valid ").append(expected);
+            fail(message);
+        }
         return value;
     }
     std::size_t remaining() const { return text_.size() - pos_; }
