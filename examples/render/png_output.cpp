@@ -35,9 +35,20 @@ std::vector<std::uint8_t> encode_srgb8(const Image& image) {
 }
 
 void write_png(const std::filesystem::path& path, const Image& image) {
-    const std::vector<std::uint8_t> bytes = encode_srgb8(image);
-    if (stbi_write_png(path.c_str(), image.width, image.height, 3, bytes.data(), image.width * 3) ==
-        0)
+    std::vector<std::uint8_t> bytes = encode_srgb8(image);
+    // Grey images (every shaded render) are stored as one channel: a third of the size.
+    int channels = 3;
+    bool grey = true;
+    for (std::size_t i = 0; grey && i < bytes.size(); i += 3)
+        grey = bytes[i] == bytes[i + 1] && bytes[i] == bytes[i + 2];
+    if (grey) {
+        for (std::size_t i = 0; i < bytes.size() / 3; ++i)
+            bytes[i] = bytes[3 * i];
+        bytes.resize(bytes.size() / 3);
+        channels = 1;
+    }
+    if (stbi_write_png(path.c_str(), image.width, image.height, channels, bytes.data(),
+                       image.width * channels) == 0)
         throw std::runtime_error(path.string() + ": cannot write the PNG file");
 }
 

@@ -78,9 +78,15 @@ int secondary_rays(const SurfacePoint& point, const Lighting& lighting, std::uin
     int count = 0;
     if (lighting.shadows && point.cos_light > 0.0f)
         out[count++] = Ray::segment(origin, lighting.light); // t in [0, 1]: stops at the light
+    // A randomly shifted Fibonacci lattice ((i + a) / n, frac(b + i / phi)): far less noise
+    // than independent samples for the same ray count, and still unbiased.
     tools::Rng rng(seed);
+    const float shift_a = rng.uniform(), shift_b = rng.uniform();
+    const float n = float(lighting.ao_samples);
     for (int i = 0; i < lighting.ao_samples; ++i) {
-        const Vec3 direction = cosine_hemisphere(point.normal, rng.uniform(), rng.uniform());
+        const float u1 = (float(i) + shift_a) / n;
+        const float u2 = std::fmod(shift_b + float(i) * 0.618033989f, 1.0f);
+        const Vec3 direction = cosine_hemisphere(point.normal, u1, u2);
         out[count++] = Ray{origin, direction, 0.0f, lighting.ao_radius};
     }
     return count;
@@ -95,14 +101,13 @@ Rgb shade(const SurfacePoint& point, const Lighting& lighting,
     for (; next < occluded.size(); ++next)
         open += occluded[next] == 0 ? 1 : 0;
     const float ambient = lighting.ao_samples > 0 ? float(open) / float(lighting.ao_samples) : 1.0f;
-    // A cool sky and a warm lamp, so that lit and merely open areas read apart.
-    const float sky = kAlbedo * kAmbientWeight * ambient;
-    const float lamp = kAlbedo * kDirectWeight * direct;
-    return {0.90f * sky + 1.05f * lamp, 0.96f * sky + 1.00f * lamp, 1.06f * sky + 0.88f * lamp};
+    // White light on grey: the PNG then stores one channel (a third of the bytes).
+    const float value = kAlbedo * (kAmbientWeight * ambient + kDirectWeight * direct);
+    return {value, value, value};
 }
 
 Rgb background() {
-    return {0.55f, 0.62f, 0.72f};
+    return {0.08f, 0.08f, 0.08f}; // dark, so that lit silhouettes stand out
 }
 
 } // namespace kdpack::render

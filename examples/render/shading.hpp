@@ -48,7 +48,7 @@ inline int max_secondary_rays(const Lighting& lighting) {
 Rgb shade(const SurfacePoint& point, const Lighting& lighting,
           std::span<const std::uint8_t> occluded);
 
-/// What a primary ray that hits nothing sees (a uniform sky: scenes disagree on "up").
+/// What a primary ray that hits nothing sees (uniform: the AO sky is not drawn).
 Rgb background();
 
 } // namespace kdpack::render
