@@ -1,14 +1,9 @@
-// TEMPORARY: the pinhole camera and 2-thread tile loop the support library
-// (benchmarks/support, accel/include/kdpack/parallel.hpp) is about to provide. Deleted as
-// soon as those land; nothing else here.
+// TEMPORARY: the pinhole camera the support library (kdpack_tools/camera.hpp) is about to
+// provide, with its per-scene view table. Deleted as soon as that lands.
 #pragma once
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <cstddef>
-#include <thread>
-#include <vector>
 
 #include "kdpack/box.hpp"
 #include "kdpack/ray.hpp"
@@ -37,23 +32,5 @@ struct InterimCamera {
         return Ray::half_line(eye, normalize(forward + sx * right + sy * up));
     }
 };
-
-template <class Body>
-void parallel_for_tiles(std::size_t count, std::size_t tile, int threads, Body&& body) {
-    std::atomic<std::size_t> next{0};
-    auto worker = [&] {
-        for (;;) {
-            const std::size_t begin = next.fetch_add(tile);
-            if (begin >= count) return;
-            body(begin, std::min(count, begin + tile));
-        }
-    };
-    std::vector<std::thread> pool;
-    for (int i = 1; i < threads; ++i)
-        pool.emplace_back(worker);
-    worker();
-    for (std::thread& t : pool)
-        t.join();
-}
 
 } // namespace kdpack::render
