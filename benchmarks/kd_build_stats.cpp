@@ -6,10 +6,10 @@
 //   kdpack-build-stats [--kt X] [--ki X] [--bonus X] [--max-depth N] [--threads N]
 //                      [--rays N] [--scaling MAX] [--shared] [mesh files...]
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <exception>
 #include <string>
 #include <string_view>
@@ -80,8 +80,19 @@ Options parse(int argc, char** argv) {
     return o;
 }
 
-double seconds_since(std::chrono::steady_clock::time_point start) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+/// CPU time of the calling thread: on a machine shared with other jobs it measures the work
+/// done, where wall time would also count the time spent descheduled.
+double thread_cpu_seconds() {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+/// CPU time of the whole process (all threads).
+double process_cpu_seconds() {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 /// Primary rays of a pinhole camera outside the scene looking at its centre, and rays from
@@ -115,41 +126,63 @@ std::vector<Ray> make_rays(const Box3& box, std::size_t count) {
     return rays;
 }
 
-/// Single-ray closest-hit throughput in Mrays/s on one thread (best of three passes), and
-/// the hit fraction.
-std::pair<double, double> trace_speed(const KdTree& tree, const std::vector<Ray>& rays) {
+struct TraceResult {
+    double mrays_per_cpu_second = 0.0;
+    double hit_fraction = 0.0;
+    KdTraversalStats stats; ///< totals over the rays (zero unless KDPACK_STATS=ON)
+};
+
+/// Single-ray closest-hit throughput on one thread in Mrays per CPU second (best of three
+/// passes), the hit fraction and, in a KDPACK_STATS build, the work counters.
+TraceResult trace(const KdTree& tree, const std::vector<Ray>& rays) {
+    TraceResult result;
     double best = 1e30;
     std::size_t hits = 0;
     for (int pass = 0; pass < 3; ++pass) {
         hits = 0;
-        const auto start = std::chrono::steady_clock::now();
+        const double start = thread_cpu_seconds();
         for (Ray ray : rays) {
             Hit hit;
             hits += tree.intersect(ray, hit);
         }
-        best = std::min(best, seconds_since(start));
+        best = std::min(best, thread_cpu_seconds() - start);
     }
-    return {rays.size() / best * 1e-6, static_cast<double>(hits) / rays.size()};
+    for (Ray ray : rays) {
+        Hit hit;
+        tree.intersect(ray, hit, result.stats);
+    }
+    result.mrays_per_cpu_second = static_cast<double>(rays.size()) / best * 1e-6;
+    result.hit_fraction = static_cast<double>(hits) / static_cast<double>(rays.size());
+    return result;
 }
 
 void print_header(bool with_rays) {
-    std::printf("| scene | triangles | build s | nodes | leaves (empty) | depth max/avg | "
-                "refs/tri | tris/leaf | SAH cost | MB | bytes/tri |%s\n",
-                with_rays ? " Mrays/s (1 thread) | hit % |" : "");
-    std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|%s\n",
-                with_rays ? "---:|---:|" : "");
+    std::printf("| scene | triangles | build s (wall) | build s (CPU) | nodes | leaves (empty) | "
+                "depth max/avg | refs/tri | tris/leaf | SAH cost | MB | bytes/tri |%s\n",
+                with_rays ? " Mrays/CPU-s | hit % | steps/ray | leaves/ray | tests/ray |" : "");
+    std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|%s\n",
+                with_rays ? "---:|---:|---:|---:|---:|" : "");
 }
 
-void print_row(const std::string& name, const KdTree& tree, const std::vector<Ray>* rays) {
+void print_row(const std::string& name, const KdTree& tree, double build_cpu_seconds,
+               const std::vector<Ray>* rays) {
     const KdBuildReport& r = tree.report();
-    std::printf(
-        "| %s | %zu | %.2f | %zu | %zu (%zu) | %d/%.1f | %.2f | %.2f | %.1f | %.1f | %.0f |",
-        name.c_str(), r.triangles.kept, r.build_seconds, r.nodes, r.leaves, r.empty_leaves,
-        r.max_depth, r.avg_leaf_depth, r.references_per_triangle, r.triangles_per_leaf, r.sah_cost,
-        r.bytes / 1048576.0, r.bytes_per_triangle);
+    std::printf("| %s | %zu | %.2f | %.2f | %zu | %zu (%zu) | %d/%.1f | %.2f | %.2f | %.1f | "
+                "%.1f | %.0f |",
+                name.c_str(), r.triangles.kept, r.build_seconds, build_cpu_seconds, r.nodes,
+                r.leaves, r.empty_leaves, r.max_depth, r.avg_leaf_depth, r.references_per_triangle,
+                r.triangles_per_leaf, r.sah_cost, static_cast<double>(r.bytes) / 1048576.0,
+                r.bytes_per_triangle);
     if (rays) {
-        const auto [mrays, hit_fraction] = trace_speed(tree, *rays);
-        std::printf(" %.2f | %.0f |", mrays, 100.0 * hit_fraction);
+        const TraceResult t = trace(tree, *rays);
+        const double n = static_cast<double>(rays->size());
+        std::printf(" %.2f | %.0f |", t.mrays_per_cpu_second, 100.0 * t.hit_fraction);
+        if (KdTree::kStatsEnabled)
+            std::printf(" %.1f | %.1f | %.1f |", static_cast<double>(t.stats.inner_steps) / n,
+                        static_cast<double>(t.stats.leaves) / n,
+                        static_cast<double>(t.stats.triangle_tests) / n);
+        else
+            std::printf(" - | - | - |");
     }
     std::printf("\n");
     std::fflush(stdout);
@@ -175,15 +208,21 @@ tools::Mesh scaling_soup(std::size_t n) {
 }
 
 void run_scaling(const Options& o) {
-    std::printf("| triangles | build s | ns per N log2 N | refs/tri | nodes |\n"
-                "|---:|---:|---:|---:|---:|\n");
-    for (std::size_t n = 1000; n <= o.scaling_max; n *= 4) {
+    std::printf("| triangles | build s (wall) | build s (CPU) | CPU ns per N log2 N | refs/tri | "
+                "nodes |\n|---:|---:|---:|---:|---:|---:|\n");
+    std::vector<std::size_t> sizes;
+    for (std::size_t n = 1000; n < o.scaling_max; n *= 4)
+        sizes.push_back(n);
+    sizes.push_back(o.scaling_max);
+    for (const std::size_t n : sizes) {
         const tools::Mesh mesh = scaling_soup(n);
+        const double cpu_start = process_cpu_seconds();
         const KdTree tree = KdTree::build(mesh.view(), o.build);
+        const double cpu = process_cpu_seconds() - cpu_start;
         const KdBuildReport& r = tree.report();
         const double nlogn = static_cast<double>(n) * std::log2(static_cast<double>(n));
-        std::printf("| %zu | %.3f | %.1f | %.2f | %zu |\n", n, r.build_seconds,
-                    r.build_seconds / nlogn * 1e9, r.references_per_triangle, r.nodes);
+        std::printf("| %zu | %.3f | %.3f | %.1f | %.2f | %zu |\n", n, r.build_seconds, cpu,
+                    cpu / nlogn * 1e9, r.references_per_triangle, r.nodes);
         std::fflush(stdout);
     }
 }
@@ -202,10 +241,12 @@ int main(int argc, char** argv) {
         print_header(o.rays > 0);
         for (const std::string& path : o.meshes) {
             const tools::Mesh mesh = tools::load_mesh(path);
+            const double cpu_start = process_cpu_seconds();
             const KdTree tree = KdTree::build(mesh.view(), o.build);
+            const double build_cpu = process_cpu_seconds() - cpu_start;
             const std::vector<Ray> rays =
                 o.rays > 0 ? make_rays(tree.bounds(), o.rays) : std::vector<Ray>{};
-            print_row(mesh.name, tree, o.rays > 0 ? &rays : nullptr);
+            print_row(mesh.name, tree, build_cpu, o.rays > 0 ? &rays : nullptr);
         }
     } catch (const std::exception& e) {
         std::fprintf(stderr, "kdpack-build-stats: %s\n", e.what());
