@@ -8,6 +8,8 @@ namespace kdpack::bench {
 
 namespace {
 
+using tools::Coherence;
+
 RTCIntersectContext context(bool coherent) {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
@@ -16,33 +18,10 @@ RTCIntersectContext context(bool coherent) {
     return ctx;
 }
 
-RTCRay to_rtc(const Ray& ray) {
-    RTCRay r;
-    r.org_x = ray.origin.x;
-    r.org_y = ray.origin.y;
-    r.org_z = ray.origin.z;
-    r.tnear = ray.tmin;
-    r.dir_x = ray.direction.x;
-    r.dir_y = ray.direction.y;
-    r.dir_z = ray.direction.z;
-    r.time = 0.0f;
-    r.tfar = ray.tmax;
-    r.mask = 0xffffffffu;
-    r.id = 0;
-    r.flags = 0;
-    return r;
-}
-
-RTCRayHit to_rtc_hit(const Ray& ray) {
-    RTCRayHit rh;
-    rh.ray = to_rtc(ray);
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    return rh;
-}
-
-// rtcIntersectW / rtcOccludedW for W = 4, 8, 16 (PacketSlot<W> has the RTCRayHitW layout).
+// rtcIntersectW / rtcOccludedW are called on the shared packet slot itself, which has the
+// RTCRayHitW layout (static_asserts below). The adapter's packet calls copy the packet into
+// an RTCRayHitW and back, a cost kdpack's packet calls do not pay; calling Embree on the
+// slot keeps the per-packet overhead of both engines the same.
 template <int W>
 struct PacketCall;
 template <>
@@ -68,11 +47,14 @@ struct PacketCall<16> {
 };
 
 template <int W>
-TraceMode packet_mode(RTCScene scene, bool closest_hit, bool coherent, const std::string& suffix) {
+TraceMode packet_mode(const tools::EmbreeScene& embree, bool closest_hit, bool coherent,
+                      const std::string& suffix) {
     using Call = PacketCall<W>;
     static_assert(sizeof(typename Call::RayHit) == sizeof(RayPacket<W>) + sizeof(HitPacket<W>),
                   "PacketSlot must have the RTCRayHitW layout");
+    static_assert(offsetof(PacketSlot<W>, hits) == sizeof(RayPacket<W>));
     static_assert(alignof(typename Call::RayHit) <= alignof(PacketSlot<W>));
+    const RTCScene scene = embree.handle();
     const std::string tag = coherent ? " coherent" : "";
     if (closest_hit) {
         return {"embree", "rtcIntersect" + std::to_string(W) + tag + suffix,
@@ -96,77 +78,63 @@ TraceMode packet_mode(RTCScene scene, bool closest_hit, bool coherent, const std
             }};
 }
 
-// The stream call gets the whole tile through a per-thread AoS buffer, as kdpack's does.
-TraceMode stream_mode(RTCScene scene, bool closest_hit, bool coherent, const std::string& suffix) {
+// The adapter's stream calls take the whole tile, as kdpack's stream calls do, and convert it
+// to rtcIntersect1M/rtcOccluded1M streams of EmbreeScene::kStreamSize rays.
+TraceMode stream_mode(const tools::EmbreeScene& scene, bool closest_hit, bool coherent,
+                      const std::string& suffix) {
     const std::string tag = coherent ? " coherent" : "";
+    const Coherence coherence = coherent ? Coherence::coherent : Coherence::incoherent;
     if (closest_hit) {
         return {"embree", "rtcIntersect1M" + tag + suffix,
-                [scene, coherent](std::span<const Ray> rays, TraceResults& out, std::size_t b,
-                                  std::size_t e) {
-                    RTCIntersectContext ctx = context(coherent);
+                [&scene, coherence](std::span<const Ray> rays, TraceResults& out, std::size_t b,
+                                    std::size_t e) {
                     const std::size_t n = e - b;
-                    std::vector<RTCRayHit>& buffer = scratch<RTCRayHit>(n);
-                    for (std::size_t i = 0; i < n; ++i)
-                        buffer[i] = to_rtc_hit(rays[b + i]);
-                    rtcIntersect1M(scene, &ctx, buffer.data(), static_cast<unsigned>(n),
-                                   sizeof(RTCRayHit));
+                    std::span<Hit> hits = std::span(scratch<Hit>(n)).first(n);
+                    scene.intersect1M(rays.subspan(b, n), hits, coherence);
                     for (std::size_t i = 0; i < n; ++i) {
-                        const bool found = buffer[i].hit.geomID != RTC_INVALID_GEOMETRY_ID;
-                        out.t[b + i] = found ? buffer[i].ray.tfar : kInfinity;
-                        out.prim[b + i] = found ? buffer[i].hit.primID : kInvalidPrim;
+                        out.t[b + i] = hits[i].t;
+                        out.prim[b + i] = hits[i].prim;
                     }
                 }};
     }
     return {"embree", "rtcOccluded1M" + tag + suffix,
-            [scene, coherent](std::span<const Ray> rays, TraceResults& out, std::size_t b,
-                              std::size_t e) {
-                RTCIntersectContext ctx = context(coherent);
+            [&scene, coherence](std::span<const Ray> rays, TraceResults& out, std::size_t b,
+                                std::size_t e) {
                 const std::size_t n = e - b;
-                std::vector<RTCRay>& buffer = scratch<RTCRay>(n);
+                std::span<std::uint8_t> occluded = std::span(scratch<std::uint8_t>(n)).first(n);
+                scene.occluded1M(rays.subspan(b, n), occluded, coherence);
                 for (std::size_t i = 0; i < n; ++i)
-                    buffer[i] = to_rtc(rays[b + i]);
-                rtcOccluded1M(scene, &ctx, buffer.data(), static_cast<unsigned>(n), sizeof(RTCRay));
-                for (std::size_t i = 0; i < n; ++i)
-                    out.prim[b + i] =
-                        buffer[i].tfar == -kInfinity ? TraceResults::kOccluded : kInvalidPrim;
+                    out.prim[b + i] = occluded[i] != 0 ? TraceResults::kOccluded : kInvalidPrim;
             }};
 }
 
 } // namespace
 
-TraceMode embree_single_mode(RTCScene scene, bool closest_hit, const std::string& suffix) {
+TraceMode embree_single_mode(const tools::EmbreeScene& scene, bool closest_hit,
+                             const std::string& suffix) {
     if (closest_hit) {
         return {
             "embree", "rtcIntersect1" + suffix,
-            [scene](std::span<const Ray> rays, TraceResults& out, std::size_t b, std::size_t e) {
-                RTCIntersectContext ctx = context(false);
+            [&scene](std::span<const Ray> rays, TraceResults& out, std::size_t b, std::size_t e) {
                 trace_single_closest(rays, out, b, e, [&](Ray& ray, Hit& hit) {
-                    RTCRayHit rh = to_rtc_hit(ray);
-                    rtcIntersect1(scene, &ctx, &rh);
-                    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
-                    hit = {rh.ray.tfar, rh.hit.u, rh.hit.v, rh.hit.primID};
-                    return true;
+                    return scene.intersect1(ray, hit);
                 });
             }};
     }
     return {"embree", "rtcOccluded1" + suffix,
-            [scene](std::span<const Ray> rays, TraceResults& out, std::size_t b, std::size_t e) {
-                RTCIntersectContext ctx = context(false);
-                trace_single_any(rays, out, b, e, [&](const Ray& ray) {
-                    RTCRay r = to_rtc(ray);
-                    rtcOccluded1(scene, &ctx, &r);
-                    return r.tfar == -kInfinity;
-                });
+            [&scene](std::span<const Ray> rays, TraceResults& out, std::size_t b, std::size_t e) {
+                trace_single_any(rays, out, b, e,
+                                 [&](const Ray& ray) { return scene.occluded1(ray); });
             }};
 }
 
-TraceMode embree_packet16_mode(RTCScene scene, bool closest_hit, bool coherent,
+TraceMode embree_packet16_mode(const tools::EmbreeScene& scene, bool closest_hit, bool coherent,
                                const std::string& suffix) {
     return packet_mode<16>(scene, closest_hit, coherent, suffix);
 }
 
-std::vector<TraceMode> embree_modes(RTCScene scene, bool closest_hit, bool coherent,
-                                    const std::string& suffix) {
+std::vector<TraceMode> embree_modes(const tools::EmbreeScene& scene, bool closest_hit,
+                                    bool coherent, const std::string& suffix) {
     return {embree_single_mode(scene, closest_hit, suffix),
             packet_mode<4>(scene, closest_hit, coherent, suffix),
             packet_mode<8>(scene, closest_hit, coherent, suffix),

@@ -1,12 +1,11 @@
-// Embree 3's query modes over a committed RTCScene: rtcIntersect1/rtcOccluded1, the 4/8/16-ray
+// Embree 3's query modes over a built scene: rtcIntersect1/rtcOccluded1, the 4/8/16-ray
 // packet calls with valid masks, and the rtcIntersect1M/rtcOccluded1M stream call.
 #pragma once
 
 #include <string>
 #include <vector>
 
-#include <embree3/rtcore.h>
-
+#include "kdpack_tools/embree_scene.hpp"
 #include "trace_mode.hpp"
 
 namespace kdpack::bench {
@@ -15,14 +14,15 @@ namespace kdpack::bench {
 /// `scene`. `coherent` sets RTC_INTERSECT_CONTEXT_FLAG_COHERENT for the packet and stream
 /// calls (it has no effect on the single-ray call). `suffix` is appended to every mode name
 /// (" MEDIUM", " ROBUST") to tell scene variants apart. The scene must outlive the modes.
-std::vector<TraceMode> embree_modes(RTCScene scene, bool closest_hit, bool coherent,
-                                    const std::string& suffix = "");
+std::vector<TraceMode> embree_modes(const tools::EmbreeScene& scene, bool closest_hit,
+                                    bool coherent, const std::string& suffix = "");
 
 /// The single-ray mode only (the reference of the agreement check).
-TraceMode embree_single_mode(RTCScene scene, bool closest_hit, const std::string& suffix = "");
+TraceMode embree_single_mode(const tools::EmbreeScene& scene, bool closest_hit,
+                             const std::string& suffix = "");
 
 /// The 16-wide packet mode only (for the scene variants that are not traced in every mode).
-TraceMode embree_packet16_mode(RTCScene scene, bool closest_hit, bool coherent,
+TraceMode embree_packet16_mode(const tools::EmbreeScene& scene, bool closest_hit, bool coherent,
                                const std::string& suffix = "");
 
 } // namespace kdpack::bench

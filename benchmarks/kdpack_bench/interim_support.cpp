@@ -7,11 +7,6 @@
 
 namespace kdpack::bench::interim {
 
-void enable_ftz_daz() {
-    _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
-    _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
-}
-
 Camera Camera::look_at(Point3 eye, Point3 target, float vfov_deg) {
     Camera c;
     c.eye = eye;
@@ -38,25 +33,6 @@ View view_for(const std::string& stem, const Box3& b) {
     if (stem == "sibenik") return {{-18, -10, 0}, {10, -6, 0}, 70.0f};
     if (stem == "cornell_box") return {{278, 273, -800}, {278, 273, 0}, 39.0f};
     return {c + Vec3{0.1f * d.x, 0.4f * d.y, 1.6f * std::max({d.x, d.y, d.z})}, c, 45.0f};
-}
-
-tools::Mesh default_scene() {
-    constexpr int n = 512;
-    tools::Mesh mesh;
-    mesh.name = "terrain-interim";
-    for (int j = 0; j <= n; ++j)
-        for (int i = 0; i <= n; ++i) {
-            const float x = float(i) / n * 100.0f, z = float(j) / n * 100.0f;
-            const float y = 6.0f * std::sin(x * 0.11f) * std::cos(z * 0.09f) +
-                            2.0f * std::sin(x * 0.53f + z * 0.31f);
-            mesh.positions.insert(mesh.positions.end(), {x, y, z});
-        }
-    for (int j = 0; j < n; ++j)
-        for (int i = 0; i < n; ++i) {
-            const std::uint32_t a = j * (n + 1) + i, b = a + 1, c = a + n + 1, d = c + 1;
-            mesh.indices.insert(mesh.indices.end(), {a, c, b, b, c, d});
-        }
-    return mesh;
 }
 
 Vec3 unit_normal(const tools::Mesh& mesh, std::uint32_t prim) {

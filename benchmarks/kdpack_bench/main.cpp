@@ -46,7 +46,7 @@ int run(const Options& options, const std::string& command) {
     const KdpackEngine kdpack =
         build_kdpack(scene.mesh.view(), options.threads, options.build_reps, progress);
     EmbreeEngine embree;
-    embree.build_all(scene.mesh, options.build_reps, progress);
+    embree.build_all(scene.mesh.view(), options.build_reps, progress);
     report.isa = std::string(isa_name(kdpack.scene->isa()));
     report.builds = kdpack.builds;
     report.kdpack_build = kdpack.traced;

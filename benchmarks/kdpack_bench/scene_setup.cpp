@@ -1,5 +1,7 @@
 #include "scene_setup.hpp"
 
+#include "kdpack_tools/procedural.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -54,7 +56,7 @@ BenchScene setup_scene(const Options& options, const Progress& progress) {
     BenchScene scene;
     if (options.scene.empty()) {
         progress.step("scene: generating the built-in procedural scene");
-        scene.mesh = interim::default_scene();
+        scene.mesh = tools::default_scene();
         scene.name = scene.mesh.name;
     } else {
         progress.step("scene: loading " + options.scene);

@@ -3,21 +3,18 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "kdpack_tools/embree_ray.hpp"
 #include "pixel_order.hpp"
 
 namespace kdpack::bench {
 
 namespace {
 
-/// Replaces what Embree's assertion-enabled build would abort on (NaN/Inf origin or
-/// direction, NaN window, tnear < 0) by a ray that misses in both engines: the same buffer
-/// then goes to both.
+/// Embree's Debian build asserts on NaN/Inf rays and tnear < 0: the shared buffer is cleaned
+/// once, so both engines trace exactly the same rays.
 void clean_for_embree(std::vector<Ray>& rays) {
-    for (Ray& r : rays) {
-        const bool bad = !is_finite(r.origin) || !is_finite(r.direction) || std::isnan(r.tmin) ||
-                         std::isnan(r.tmax) || r.tmin < 0.0f;
-        if (bad) r = Ray{{0, 0, 0}, {0, 0, 1}, 0.0f, 0.0f};
-    }
+    for (Ray& r : rays)
+        tools::sanitize_for_embree(r);
 }
 
 /// The point light of the shadow rays: above the middle of the scene, inside its bounds.
