@@ -15,3 +15,26 @@ string(CONCAT minimal_expected
   "shadow ray blocked: yes\n")
 set_tests_properties(example_minimal PROPERTIES LABELS "examples" TIMEOUT 30
                      PASS_REGULAR_EXPRESSION "^${minimal_expected}$")
+
+# kdpack-render on a 28-triangle scene kept in the repository (floor, wall, two cubes), so
+# these run without the shared meshes. Each takes well under a second.
+if(KDPACK_BUILD_EXAMPLES AND KDPACK_WITH_TOOLS AND KDPACK_WITH_EMBREE)
+  set(render_args --scene ${CMAKE_CURRENT_SOURCE_DIR}/data/blocks.obj --width 64 --height 64
+                  --camera=4,3,5,0,0.5,0,45 --no-progress)
+  # kdpack and Embree render the same rays: fewer than 10 of the 4096 pixels may differ.
+  add_test(NAME example_render_diff
+           COMMAND kdpack-render ${render_args} --diff -o ${CMAKE_CURRENT_BINARY_DIR}/blocks.png)
+  set_tests_properties(example_render_diff PROPERTIES LABELS "examples" TIMEOUT 60
+                       PASS_REGULAR_EXPRESSION "\ndiff: [0-9] of 4096 pixels differ")
+  # The step heat map needs -DKDPACK_STATS=ON; without it the binary must say so clearly.
+  add_test(NAME example_render_steps
+           COMMAND kdpack-render ${render_args} --debug steps
+                   -o ${CMAKE_CURRENT_BINARY_DIR}/blocks-steps.png)
+  if(KDPACK_STATS)
+    set(steps_expected "steps \\(inner nodes \\+ leaves\\) per pixel: min [0-9]+")
+  else()
+    set(steps_expected "--debug steps needs the kd-tree traversal counters.*-DKDPACK_STATS=ON")
+  endif()
+  set_tests_properties(example_render_steps PROPERTIES LABELS "examples" TIMEOUT 60
+                       PASS_REGULAR_EXPRESSION "${steps_expected}")
+endif()
