@@ -28,10 +28,15 @@ Ray Camera::ray(float px, float py, int width, int height) const {
 View view_for(const std::string& stem, const Box3& b) {
     const Vec3 d = b.hi - b.lo;
     const Point3 c = lerp(b.lo, b.hi, 0.5f);
-    if (stem == "conference") return {{-900, 450, -900}, {800, 150, 300}, 65.0f};
-    if (stem == "sponza-dabrovic") return {{-14, 3, 0}, {10, 6, 0}, 70.0f};
-    if (stem == "sibenik") return {{-18, -10, 0}, {10, -6, 0}, 70.0f};
-    if (stem == "cornell_box") return {{278, 273, -800}, {278, 273, 0}, 39.0f};
+    // The support library's view table (benchmarks/support camera table, being committed).
+    if (stem == "bunny") return {{-0.02f, 0.13f, 0.24f}, {-0.017f, 0.105f, 0.0f}, 45.0f};
+    if (stem == "sponza-dabrovic") return {{-13.5f, 2.2f, 0.0f}, {10.0f, 5.5f, 0.0f}, 65.0f};
+    if (stem == "sibenik") return {{-16.0f, -11.0f, 0.0f}, {10.0f, -8.0f, 0.0f}, 65.0f};
+    if (stem == "conference") return {{1550.0f, 420.0f, 550.0f}, {300.0f, 120.0f, -300.0f}, 65.0f};
+    if (stem.rfind("dragon", 0) == 0) return {{0.05f, 0.16f, 0.27f}, {-0.006f, 0.12f, 0.0f}, 45.0f};
+    if (stem == "teapot") return {{1.7f, 3.4f, 6.0f}, {0.2f, 1.4f, 0.0f}, 45.0f};
+    if (stem == "cornell_box") return {{278.0f, 273.0f, -800.0f}, {278.0f, 273.0f, 0.0f}, 39.3f};
+    if (stem == "default") return {{-9.0f, 5.5f, 9.0f}, {1.0f, 0.8f, -1.0f}, 60.0f};
     return {c + Vec3{0.1f * d.x, 0.4f * d.y, 1.6f * std::max({d.x, d.y, d.z})}, c, 45.0f};
 }
 
