@@ -1,0 +1,4 @@
+# Reliability (docs/robustness.md): bad input, watertightness and kd-tree robustness, and the
+# regression tests of fuzzer findings. Label "reliability"; the 10^6-triangle gates are "slow".
+kdpack_add_test(bad_input_test SOURCES bad_input_test.cpp LIBS kdpack::kdpack
+                LABELS "reliability" TIMEOUT 300)
