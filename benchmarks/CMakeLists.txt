@@ -50,4 +50,8 @@ if(KDPACK_WITH_EMBREE AND TARGET kdpack_support)
                         cxxopts::cxxopts ${KDPACK_STB_LIBRARY} PRIVATE kdpack_warnings)
   add_executable(kdpack-bench kdpack_bench/main.cpp)
   target_link_libraries(kdpack-bench PRIVATE kdpack_bench_driver kdpack_warnings)
+  # kd-tree build per scene size and traversal per ray class, validated before timing.
+  add_executable(kdpack-bench-kdtree bench_kdtree.cpp)
+  target_link_libraries(kdpack-bench-kdtree PRIVATE kdpack_bench_driver benchmark::benchmark
+                        kdpack_warnings)
 endif()
