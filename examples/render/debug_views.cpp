@@ -27,11 +27,13 @@ Image render_step_heat_map(const Scene& scene, const RenderJob& job, StepSummary
     const auto start = std::chrono::steady_clock::now();
     std::vector<std::uint64_t> steps(std::size_t(job.width) * job.height);
     const KdTree& tree = scene.tree();
+    const tools::PinholeCamera camera(job.view, float(job.width) / float(job.height));
     kdpack::parallel_for_tiles(
         std::size_t(job.height), 1, job.threads, [&](std::size_t y0, std::size_t y1) {
             for (std::size_t y = y0; y < y1; ++y)
                 for (int x = 0; x < job.width; ++x) {
-                    Ray ray = job.camera.ray(x + 0.5f, y + 0.5f, job.width, job.height);
+                    Ray ray = camera.pixel_ray(std::size_t(x), y, std::size_t(job.width),
+                                               std::size_t(job.height));
                     Hit hit;
                     KdTraversalStats stats;
                     tree.intersect(ray, hit, stats);

@@ -11,11 +11,12 @@
 #include "debug_views.hpp"
 #include "embree_backend.hpp"
 #include "image_diff.hpp"
-#include "interim_support.hpp"
 #include "kdpack/scene.hpp"
 #include "kdpack_backend.hpp"
+#include "kdpack_tools/camera.hpp"
 #include "kdpack_tools/mesh_io.hpp"
 #include "kdpack_tools/procedural.hpp"
+#include "kdpack_tools/workloads.hpp"
 #include "options.hpp"
 #include "png_output.hpp"
 #include "render_loop.hpp"
@@ -37,43 +38,25 @@ void print_result(const RenderResult& r, std::string_view backend,
                 r.seconds > 0.0 ? rays / r.seconds * 1e-6 : 0.0, path.c_str());
 }
 
-// "ex,ey,ez,tx,ty,tz[,fov]" -> camera (TEMPORARY: the support library's view parser replaces it).
-InterimCamera parse_camera(const std::string& text) {
-    float v[7] = {0, 0, 0, 0, 0, 0, 50};
-    int n = 0;
-    std::size_t pos = 0;
-    while (n < 7 && pos <= text.size()) {
-        const std::size_t comma = std::min(text.find(',', pos), text.size());
-        v[n++] = std::stof(text.substr(pos, comma - pos));
-        pos = comma + 1;
-    }
-    if (n < 6) throw std::invalid_argument("--camera needs ex,ey,ez,tx,ty,tz[,fov]");
-    return InterimCamera::look_at({v[0], v[1], v[2]}, {v[3], v[4], v[5]}, {0, 1, 0}, v[6]);
-}
-
 RenderJob make_job(const RenderOptions& options, const tools::Mesh& mesh) {
     const Box3 bounds = mesh.bounds();
-    const float diagonal = length(bounds.diagonal());
     RenderJob job;
     job.mesh = &mesh;
-    job.camera = options.camera.empty()
-                     ? InterimCamera::look_at(bounds.center() + 0.8f * bounds.diagonal(),
-                                              bounds.center(), {0, 1, 0}, 50.0f)
-                     : parse_camera(options.camera);
+    // The benchmark's view of the scene (the camera table), unless --camera overrides it.
+    job.view = options.camera.empty() ? tools::view_for(mesh.name, bounds)
+                                      : tools::parse_view(options.camera);
     job.width = options.width;
     job.height = options.height;
     job.spp = options.spp;
     job.threads = options.threads;
-    job.view = options.view;
+    job.kind = options.kind;
+    // Offsets, AO length and light as in the benchmark's shadow and AO workloads.
     job.lighting.ao_samples = options.ao_samples;
-    job.lighting.ao_radius = 0.05f * diagonal; // as the benchmark's AO workload
-    job.lighting.ray_offset = 1e-4f * diagonal;
+    job.lighting.ao_radius = tools::ao_distance(bounds);
+    job.lighting.ray_offset = tools::offset_epsilon(bounds);
     job.lighting.shadows = options.light == LightKind::point;
-    // Point light: above the middle of the scene, under the ceiling of interiors (y is up
-    // in every shared scene).
-    job.lighting.light = options.light == LightKind::point
-                             ? bounds.center() + Vec3{0.0f, 0.4f * bounds.diagonal().y, 0.0f}
-                             : job.camera.eye;
+    job.lighting.light =
+        options.light == LightKind::point ? tools::default_light(bounds) : job.view.eye;
     return job;
 }
 
@@ -130,6 +113,8 @@ int run(const RenderOptions& options) {
     std::printf("scene: %s (loaded in %.2f s)\n", tools::describe(mesh).c_str(),
                 seconds_since(start));
     const RenderJob job = make_job(options, mesh);
+    std::printf("view: %s (--camera=%s)\n", tools::describe(job.view).c_str(),
+                tools::to_argument(job.view).c_str());
     const bool use_kdpack = options.backend == BackendKind::kdpack || options.diff;
     const bool use_embree = options.backend == BackendKind::embree || options.diff;
 
@@ -140,7 +125,7 @@ int run(const RenderOptions& options) {
         std::printf("kdpack build: %.2f s, isa %s\n", seconds_since(start),
                     std::string(isa_name(scene->isa())).c_str());
     }
-    if (options.view == View::steps) {
+    if (options.kind == ImageKind::steps) {
         render_steps(*scene, job, options.output);
         return 0;
     }

@@ -17,10 +17,10 @@ BackendKind parse_backend(const std::string& name) {
     throw std::invalid_argument("--backend must be kdpack or embree, not '" + name + "'");
 }
 
-View parse_view(const std::string& name) {
-    if (name == "normals") return View::normals;
-    if (name == "depth") return View::depth;
-    if (name == "steps") return View::steps;
+ImageKind parse_kind(const std::string& name) {
+    if (name == "normals") return ImageKind::normals;
+    if (name == "depth") return ImageKind::depth;
+    if (name == "steps") return ImageKind::steps;
     throw std::invalid_argument("--debug must be normals, depth or steps, not '" + name + "'");
 }
 
@@ -55,13 +55,13 @@ std::optional<RenderOptions> parse_options(int argc, char** argv) {
         ("o,output", "PNG file to write", cxxopts::value<std::string>()->default_value("render.png"))
         ("width", "image width in pixels", cxxopts::value<int>()->default_value("512"))
         ("height", "image height in pixels", cxxopts::value<int>()->default_value("512"))
-        ("camera", "override the scene's view: 'ex,ey,ez,tx,ty,tz[,fov_deg]' (eye, target, "
-                   "vertical field of view)", cxxopts::value<std::string>())
+        ("camera", "override the scene's view from the camera table: 'ex,ey,ez,lx,ly,lz,fov' "
+                   "(eye, look-at point, vertical field of view in degrees)", cxxopts::value<std::string>())
         ("threads", "tracing threads", cxxopts::value<int>()->default_value("2"))
         ("spp", "primary samples per pixel (jittered)", cxxopts::value<int>()->default_value("1"))
         ("ao-samples", "ambient-occlusion rays per primary hit",
                        cxxopts::value<int>()->default_value("8"))
-        ("light", "point (a light above the camera, with shadow rays) or eye (at the camera, "
+        ("light", "point (a light under the top of the scene, with shadow rays) or eye (at the camera, "
                   "no shadows)", cxxopts::value<std::string>()->default_value("point"))
         ("backend", "kdpack or embree (same rays)", cxxopts::value<std::string>()->default_value("kdpack"))
         ("diff", "render with both backends, write OUT-embree.png and OUT-diff.png and "
@@ -99,14 +99,14 @@ std::optional<RenderOptions> parse_options(int argc, char** argv) {
     options.light = parse_light(result["light"].as<std::string>());
     options.backend = parse_backend(result["backend"].as<std::string>());
     options.diff = result.count("diff") != 0;
-    if (result.count("debug") != 0) options.view = parse_view(result["debug"].as<std::string>());
+    if (result.count("debug") != 0) options.kind = parse_kind(result["debug"].as<std::string>());
     options.progress = result.count("no-progress") == 0;
-    if (options.view == View::steps && !KdTree::kStatsEnabled)
+    if (options.kind == ImageKind::steps && !KdTree::kStatsEnabled)
         throw std::invalid_argument(
             "--debug steps needs the kd-tree traversal counters, which this build does not "
             "have: reconfigure with -DKDPACK_STATS=ON (cmake -S . -B build-stats "
             "-DKDPACK_STATS=ON) and rebuild kdpack-render");
-    if (options.view == View::steps && options.backend == BackendKind::embree)
+    if (options.kind == ImageKind::steps && options.backend == BackendKind::embree)
         throw std::invalid_argument("--debug steps counts kdpack's kd-tree steps: use "
                                     "--backend kdpack");
     return options;

@@ -11,7 +11,7 @@ namespace kdpack::render {
 enum class BackendKind { kdpack, embree };
 
 /// What the image shows: the shaded render, or one of the debug views.
-enum class View { shaded, normals, depth, steps };
+enum class ImageKind { shaded, normals, depth, steps };
 
 /// Where the point light sits: at a fixed spot of the scene (with shadows), or at the eye.
 enum class LightKind { point, eye };
@@ -27,7 +27,7 @@ struct RenderOptions {
     int ao_samples = 8; ///< ambient-occlusion rays per primary hit
     BackendKind backend = BackendKind::kdpack;
     bool diff = false; ///< render with both backends and compare
-    View view = View::shaded;
+    ImageKind kind = ImageKind::shaded;
     LightKind light = LightKind::point;
     bool progress = true;
 };

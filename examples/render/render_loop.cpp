@@ -53,8 +53,9 @@ struct TileRect {
 
 class TileRenderer {
   public:
-    TileRenderer(const RenderJob& job, const TraceBackend& backend, RenderResult& result)
-        : job_(job), backend_(backend), result_(result), scratch_(job.lighting) {}
+    TileRenderer(const RenderJob& job, const tools::PinholeCamera& camera,
+                 const TraceBackend& backend, RenderResult& result)
+        : job_(job), camera_(camera), backend_(backend), result_(result), scratch_(job.lighting) {}
 
     void render(const TileRect& tile);
     std::uint64_t primary_traced = 0, secondary_traced = 0;
@@ -64,6 +65,7 @@ class TileRenderer {
     void shade_hits(const TileRect& tile, int sample);
 
     const RenderJob& job_;
+    const tools::PinholeCamera& camera_;
     const TraceBackend& backend_;
     RenderResult& result_;
     TileScratch scratch_;
@@ -85,9 +87,9 @@ void TileRenderer::trace_primary(const TileRect& tile, int sample) {
                 jy = rng.uniform();
             }
             // Inactive lanes still hold a valid ray: Embree's packets read every lane.
-            set_ray(rays, lane,
-                    job_.camera.ray(std::min(x, tile.x1 - 1) + jx, std::min(y, tile.y1 - 1) + jy,
-                                    job_.width, job_.height));
+            const float px = float(std::min(x, tile.x1 - 1)) + jx;
+            const float py = float(std::min(y, tile.y1 - 1)) + jy;
+            set_ray(rays, lane, camera_.ray(px / float(job_.width), py / float(job_.height)));
             primary_traced += inside ? 1 : 0;
         }
     }
@@ -111,21 +113,21 @@ void TileRenderer::shade_hits(const TileRect& tile, int sample) {
             if (sample == 0) result_.primary_prims[pixel] = hit.prim;
             Rgb& sum = scratch_.sum[local];
             if (!hit.valid()) {
-                if (job_.view == View::shaded) {
+                if (job_.kind == ImageKind::shaded) {
                     const Rgb sky = background();
                     sum = {sum.r + sky.r, sum.g + sky.g, sum.b + sky.b};
-                } else if (job_.view == View::depth) {
+                } else if (job_.kind == ImageKind::depth) {
                     sum.r = std::numeric_limits<float>::quiet_NaN();
                 }
                 continue;
             }
             const SurfacePoint point = surface_at(*job_.mesh, ray, hit, lighting);
-            if (job_.view == View::normals) {
+            if (job_.kind == ImageKind::normals) {
                 sum = {0.5f + 0.5f * point.normal.x, 0.5f + 0.5f * point.normal.y,
                        0.5f + 0.5f * point.normal.z};
                 continue;
             }
-            if (job_.view == View::depth) {
+            if (job_.kind == ImageKind::depth) {
                 sum.r = hit.t * length(ray.direction); // distance from the eye
                 continue;
             }
@@ -155,7 +157,7 @@ void TileRenderer::shade_hits(const TileRect& tile, int sample) {
 void TileRenderer::render(const TileRect& tile) {
     scratch_.sum.fill(Rgb{});
     // Debug views show the pixel centre only: an average of normals or depths means nothing.
-    const int samples = job_.view == View::shaded ? job_.spp : 1;
+    const int samples = job_.kind == ImageKind::shaded ? job_.spp : 1;
     for (int s = 0; s < samples; ++s) {
         trace_primary(tile, s);
         shade_hits(tile, s);
@@ -185,10 +187,11 @@ void normalize_depth(Image& image) {
 RenderResult render(const RenderJob& job, const TraceBackend& backend, bool show_progress) {
     RenderResult result;
     result.image = Image(job.width, job.height);
-    result.image.linear = job.view == View::shaded;
+    result.image.linear = job.kind == ImageKind::shaded;
     result.primary_prims.assign(std::size_t(job.width) * job.height, kInvalidPrim);
     const int tiles_x = (job.width + kTile - 1) / kTile;
     const int tiles_y = (job.height + kTile - 1) / kTile;
+    const tools::PinholeCamera camera(job.view, float(job.width) / float(job.height));
     Progress progress(std::string(backend.name()), std::size_t(tiles_x) * tiles_y, show_progress);
     std::atomic<std::uint64_t> primary{0}, secondary{0};
     const auto start = std::chrono::steady_clock::now();
@@ -198,7 +201,7 @@ RenderResult render(const RenderJob& job, const TraceBackend& backend, bool show
         std::size_t(tiles_x) * tiles_y, tiles_x, job.threads,
         [&](std::size_t begin, std::size_t end) {
             tools::enable_ftz_daz(); // both backends trace with denormals flushed (Embree's advice)
-            TileRenderer renderer(job, backend, result);
+            TileRenderer renderer(job, camera, backend, result);
             for (std::size_t t = begin; t < end; ++t) {
                 const int tx = int(t % tiles_x), ty = int(t / tiles_x);
                 renderer.render({tx * kTile, ty * kTile, std::min(job.width, (tx + 1) * kTile),
@@ -212,7 +215,7 @@ RenderResult render(const RenderJob& job, const TraceBackend& backend, bool show
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     result.primary_rays = primary;
     result.secondary_rays = secondary;
-    if (job.view == View::depth) normalize_depth(result.image);
+    if (job.kind == ImageKind::depth) normalize_depth(result.image);
     return result;
 }
 

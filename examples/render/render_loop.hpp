@@ -9,7 +9,7 @@
 
 #include "backend.hpp"
 #include "image.hpp"
-#include "interim_support.hpp"
+#include "kdpack_tools/camera.hpp"
 #include "kdpack_tools/mesh_io.hpp"
 #include "options.hpp"
 #include "shading.hpp"
@@ -19,13 +19,13 @@ namespace kdpack::render {
 /// Everything a render needs besides the backend.
 struct RenderJob {
     const tools::Mesh* mesh = nullptr; ///< the triangles the backend traces (for normals)
-    InterimCamera camera;
+    tools::View view;                  ///< camera (kdpack_tools/camera.hpp)
     Lighting lighting;
     int width = 512;
     int height = 512;
     int spp = 1;
     int threads = 2;
-    View view = View::shaded; ///< shaded, normals or depth (steps: see debug_views.hpp)
+    ImageKind kind = ImageKind::shaded; ///< shaded, normals or depth (steps: debug_views.hpp)
 };
 
 /// What a render made, and what it cost.

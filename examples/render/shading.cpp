@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "kdpack_tools/random.hpp"
+#include "kdpack_tools/workloads.hpp"
 
 namespace kdpack::render {
 
@@ -13,24 +14,6 @@ constexpr float kAlbedo = 0.8f;
 constexpr float kAmbientWeight = 0.5f; // sky light, seen through the AO rays
 constexpr float kDirectWeight = 0.5f;  // the point light
 
-Point3 vertex(const tools::Mesh& mesh, std::uint32_t index) {
-    const float* p = &mesh.positions[3 * std::size_t(index)];
-    return {p[0], p[1], p[2]};
-}
-
-// TEMPORARY until the support library's AO ray generator lands: a cosine-distributed
-// direction around unit `n` (Malley's method in the branchless orthonormal basis of Duff et
-// al., "Building an Orthonormal Basis, Revisited", JCGT 2017).
-Vec3 cosine_hemisphere(Vec3 n, float u1, float u2) {
-    const float sign = std::copysign(1.0f, n.z);
-    const float a = -1.0f / (sign + n.z);
-    const float b = n.x * n.y * a;
-    const Vec3 t1{1.0f + sign * n.x * n.x * a, sign * b, -sign * n.x};
-    const Vec3 t2{b, sign + n.y * n.y * a, -n.y};
-    const float r = std::sqrt(u1), phi = 6.28318531f * u2;
-    return r * std::cos(phi) * t1 + r * std::sin(phi) * t2 + std::sqrt(1.0f - u1) * n;
-}
-
 double dot_double(Vec3 a, Vec3 b) {
     return double(a.x) * b.x + double(a.y) * b.y + double(a.z) * b.z;
 }
@@ -39,12 +22,10 @@ double dot_double(Vec3 a, Vec3 b) {
 
 SurfacePoint surface_at(const tools::Mesh& mesh, const Ray& ray, const Hit& hit,
                         const Lighting& lighting) {
-    const std::uint32_t* tri = &mesh.indices[3 * std::size_t(hit.prim)];
-    const Point3 a = vertex(mesh, tri[0]), b = vertex(mesh, tri[1]), c = vertex(mesh, tri[2]);
-    Vec3 n = normalize(cross(b - a, c - a));
-    // A sliver whose cross product underflows still gets hit; face the eye rather than
-    // hand NaN rays to the backends (Embree asserts on them).
-    if (!is_finite(n)) n = -normalize(ray.direction);
+    const MeshView view = mesh.view();
+    const Point3 a = view.corner(hit.prim, 0), b = view.corner(hit.prim, 1),
+                 c = view.corner(hit.prim, 2);
+    Vec3 n = tools::unit_normal(view, hit.prim); // never NaN: +y for a degenerate sliver
     SurfacePoint point;
     // The point is recomputed from the ray and the triangle's plane, in double, rather than
     // taken from the backend's t or barycentrics: two backends that find the same triangle
@@ -86,7 +67,7 @@ int secondary_rays(const SurfacePoint& point, const Lighting& lighting, std::uin
     for (int i = 0; i < lighting.ao_samples; ++i) {
         const float u1 = (float(i) + shift_a) / n;
         const float u2 = std::fmod(shift_b + float(i) * 0.618033989f, 1.0f);
-        const Vec3 direction = cosine_hemisphere(point.normal, u1, u2);
+        const Vec3 direction = tools::cosine_direction(point.normal, u1, u2);
         out[count++] = Ray{origin, direction, 0.0f, lighting.ao_radius};
     }
     return count;
