@@ -6,7 +6,9 @@
 For every report writes OUTDIR/bench-<scene>.png: Mrays/s (median, with the min-max spread as
 error bars) of every engine/mode, grouped by workload. With two or more reports it also writes
 OUTDIR/bench-ratios.png: kdpack's fastest mode divided by Embree's fastest mode, per workload
-and scene. Needs python3-matplotlib (Debian package).
+and scene. --markdown FILE also writes the Markdown tables docs/benchmarks.md shows (throughput
+per mode and workload, agreement, builds). Needs python3-matplotlib (Debian package; run it
+with /usr/bin/python3 if another python3 comes first on PATH).
 """
 import argparse
 import json
@@ -49,8 +51,9 @@ def modes(report):
 
 
 def generic_mode(mode):
-    """rtcOccluded16 and rtcIntersect16 share a bar position: the same packet width."""
-    return mode.replace("rtcOccluded", "rtcIntersect")
+    """rtcOccluded16 and rtcIntersect16 (with or without the coherent flag, which the driver
+    sets for primary rays only) share a bar position and a table row: the same query."""
+    return mode.replace("rtcOccluded", "rtcIntersect").replace(" coherent", "")
 
 
 def plot_report(report, out_path):
@@ -132,10 +135,61 @@ def plot_ratios(reports, out_path):
     plt.close(fig)
 
 
+def markdown(reports):
+    """Per report: Mrays/s of every mode per workload (median, with ratio to Embree's best),
+    the agreement counts and the builds."""
+    lines = []
+    for report in reports:
+        scene = report["scene"]
+        names = workloads(report)
+        lines.append(f"### {scene['name']} ({scene['triangles']:,} triangles)\n")
+        lines.append(f"`{report.get('command', '')}` -- {report.get('date', '')}, load average "
+                     f"{report.get('load_average', 0):.1f}, {report['threads']} threads, "
+                     f"kdpack ISA {report.get('isa', '?')}, view {scene.get('view', '?')}\n")
+        lines.append("| engine | mode | " + " | ".join(names) + " |")
+        lines.append("|---|---|" + "---:|" * len(names))
+        by_key = {}
+        for r in report["results"]:
+            by_key[(r["engine"], generic_mode(r["mode"]), r["workload"])] = r
+        rows = []
+        for r in report["results"]:
+            key = (r["engine"], generic_mode(r["mode"]))
+            if key not in rows:
+                rows.append(key)
+        for engine, mode in rows:
+            cells = []
+            for w in names:
+                r = by_key.get((engine, mode, w))
+                if r is None:
+                    cells.append("")
+                    continue
+                cells.append(f"{r['mrays_per_s']:.2f} ({r.get('ratio_to_embree_best', 0):.2f}x)")
+            lines.append(f"| {engine} | {mode} | " + " | ".join(cells) + " |")
+        lines.append("\nMrays/s, median of the repetitions (in brackets: / Embree's fastest mode "
+                     "on that workload).\n")
+        lines.append("| workload | rays | hit_mismatch | prim_mismatch | prim_ties | "
+                     "max_rel_t_err |")
+        lines.append("|---|---:|---:|---:|---:|---:|")
+        for w, a in report.get("agreement", {}).items():
+            lines.append(f"| {w} | {a['rays']:,} | {a['hit_mismatch']} | {a['prim_mismatch']} | "
+                         f"{a.get('prim_ties', 0)} | {a['max_rel_t_err']:.2g} |")
+        status = "passed" if report.get("passed", True) else "**FAILED**"
+        lines.append(f"\nAgreement (worst kdpack mode against Embree ROBUST rtcIntersect1): "
+                     f"{status}.\n")
+        lines.append("| engine | build | ms (median) | MB | bytes/triangle |")
+        lines.append("|---|---|---:|---:|---:|")
+        for b in report["build"].get("all", []):
+            lines.append(f"| {b['engine']} | {b['config']} | {b['ms']['median']:.0f} | "
+                         f"{b['bytes'] / 1e6:.1f} | {b['bytes_per_triangle']:.0f} |")
+        lines.append("")
+    return "\n".join(lines)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("reports", nargs="+", help="kdpack-bench --json files")
     parser.add_argument("-o", "--outdir", default=".", help="folder for the PNG files")
+    parser.add_argument("--markdown", help="also write Markdown tables to this file")
     args = parser.parse_args()
     os.makedirs(args.outdir, exist_ok=True)
     reports = [load(p) for p in args.reports]
@@ -147,6 +201,10 @@ def main():
         path = os.path.join(args.outdir, "bench-ratios.png")
         plot_ratios(reports, path)
         print(path)
+    if args.markdown:
+        with open(args.markdown, "w", encoding="utf-8") as f:
+            f.write(markdown(reports))
+        print(args.markdown)
 
 
 if __name__ == "__main__":
