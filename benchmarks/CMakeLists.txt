@@ -17,6 +17,10 @@ endif()
 if(TARGET kdpack_support)
   add_executable(kdpack-build-stats kd_build_stats.cpp)
   target_link_libraries(kdpack-build-stats PRIVATE kdpack::kdpack kdpack::support kdpack_warnings)
+  # Packet traversal counters and single-thread speeds per mode (docs/traversal.md).
+  add_executable(kdpack-traversal-stats traversal_stats.cpp)
+  target_link_libraries(kdpack-traversal-stats PRIVATE kdpack::kdpack kdpack::support
+                        kdpack_warnings)
 endif()
 
 # kdpack-bench: kdpack against Embree 3 on the same rays (docs/benchmarks.md). The driver's

@@ -1,17 +1,21 @@
-// Ray streams: arbitrary rays grouped into sign-coherent packets, traced, and scattered back.
+// Ray streams: arbitrary rays grouped into coherent packets, traced, and scattered back.
 //
-// The stream is cut into chunks of kChunk rays. Within a chunk the rays are binned by
-// direction octant with a counting sort (stable, so the caller's order, usually already
-// spatially coherent, is kept inside an octant); each octant's run is traced in packets of
-// the ISA's native width W, and each lane's result is written to its ray's input index.
-// The scratch (the chunk's permutation and octants, one memory packet) lives on the calling
-// thread's stack, so a stream call never allocates and concurrent calls share nothing.
-// docs/traversal.md has the measurements behind the chunk size and the binning key.
+// The stream is cut into chunks of kChunk rays. Each chunk is sorted (LSD radix sort) by a
+// 30-bit key: the direction octant, then the Morton code of the origin on a 512^3 grid over
+// the scene box. Runs of up to W consecutive sorted rays of one octant (W = the ISA's native
+// width) are traced as sign-coherent packets, and each lane's result is written to its ray's
+// input index, so results come back in input order whatever the input order was. The octant
+// is what packet traversal needs; the origin order makes packets of rays that start close
+// together, which is what incoherent (shuffled, secondary) input lacks.
+// Scratch: per thread, grown once to the chunk size (thread_local), so a stream call does not
+// allocate after a thread's first call and concurrent calls share nothing.
+// docs/traversal.md has the measurements behind the key and the chunk size.
 #include <array>
 #include <bit>
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "isa/packet_tracer.hpp"
 #include "kdpack/error.hpp"
@@ -20,9 +24,13 @@
 namespace kdpack {
 namespace {
 
-/// Rays binned together: large enough that most octant runs fill whole packets, small
-/// enough that the permutation stays in L1/L2 (16 KiB).
-constexpr std::size_t kChunk = 4096;
+/// Rays sorted together. Larger chunks give more coherent packets for incoherent input
+/// (measured in docs/traversal.md: 4096 -> 65536 rays gains 1.4x on shuffled diffuse rays);
+/// the scratch is 16 bytes per ray of a chunk, 1 MiB per thread.
+constexpr std::size_t kChunk = 65536;
+
+/// Bits of the sort key: 3 for the direction octant above 27 for the origin's Morton code.
+constexpr int kMortonBits = 27;
 
 /// Bit a set iff the direction's component a has its sign bit set (the octant the packet
 /// traversal needs to be shared; -0 counts as negative, as in kd_packet_traversal.hpp).
@@ -30,6 +38,77 @@ std::uint32_t octant_of(const Ray& ray) {
     return std::uint32_t{std::signbit(ray.direction.x)} |
            std::uint32_t{std::signbit(ray.direction.y)} << 1 |
            std::uint32_t{std::signbit(ray.direction.z)} << 2;
+}
+
+/// The 9 bits of v spread to every third bit (bit i -> bit 3i).
+std::uint32_t spread_bits(std::uint32_t v) {
+    v = (v | (v << 16)) & 0x030000ffu;
+    v = (v | (v << 8)) & 0x0300f00fu;
+    v = (v | (v << 4)) & 0x030c30c3u;
+    v = (v | (v << 2)) & 0x09249249u;
+    return v;
+}
+
+/// Sort key of a ray: its direction octant, then the Morton code of its origin on a 512^3
+/// grid over the scene box (origins outside, or NaN, are clamped to the box).
+struct RayKey {
+    Point3 lo;
+    Vec3 scale; ///< 512 / box extent per axis (0 for a flat axis)
+
+    explicit RayKey(const Box3& box) : lo(box.empty() ? Point3{} : box.lo) {
+        const Vec3 d = box.empty() ? Vec3{} : box.diagonal();
+        for (int a = 0; a < 3; ++a)
+            scale[a] = d[a] > 0.0f ? 512.0f / d[a] : 0.0f;
+    }
+    std::uint32_t operator()(const Ray& ray) const {
+        std::uint32_t morton = 0;
+        for (int a = 0; a < 3; ++a) {
+            const float f = (ray.origin[a] - lo[a]) * scale[a];
+            const std::uint32_t q =
+                f >= 0.0f ? (f < 511.0f ? static_cast<std::uint32_t>(f) : 511u) : 0u;
+            morton |= spread_bits(q) << a;
+        }
+        return octant_of(ray) << kMortonBits | morton;
+    }
+};
+
+/// A thread's stream scratch: keys and ray indices, twice (radix sort ping-pong). Grown once
+/// per thread to the chunk size and then reused by every stream call on that thread.
+struct StreamScratch {
+    std::vector<std::uint32_t> key, index, key_tmp, index_tmp;
+
+    void reserve(std::size_t n) {
+        if (key.size() >= n) return;
+        key.resize(n);
+        index.resize(n);
+        key_tmp.resize(n);
+        index_tmp.resize(n);
+    }
+};
+
+/// The calling thread's scratch, shared by every stream instantiation.
+StreamScratch& thread_scratch() {
+    thread_local StreamScratch scratch;
+    return scratch;
+}
+
+/// Sorts index[0, n) by key[0, n) (both permuted): stable LSD radix sort, 3 passes of 10 bits.
+void radix_sort(StreamScratch& s, std::size_t n) {
+    constexpr int kDigitBits = 10, kBuckets = 1 << kDigitBits;
+    for (int shift = 0; shift < kMortonBits + 3; shift += kDigitBits) {
+        std::array<std::uint32_t, kBuckets + 1> start{};
+        for (std::size_t i = 0; i < n; ++i)
+            ++start[((s.key[i] >> shift) & (kBuckets - 1)) + 1];
+        for (int b = 0; b < kBuckets; ++b)
+            start[b + 1] += start[b];
+        for (std::size_t i = 0; i < n; ++i) {
+            const std::uint32_t to = start[(s.key[i] >> shift) & (kBuckets - 1)]++;
+            s.key_tmp[to] = s.key[i];
+            s.index_tmp[to] = s.index[i];
+        }
+        std::swap(s.key, s.key_tmp);
+        std::swap(s.index, s.index_tmp);
+    }
 }
 
 /// Where a stream's results go: hits (closest hit) or occlusion flags.
@@ -41,45 +120,42 @@ struct StreamOutput {
 template <bool AnyHit, int W>
 void trace_stream(const KdTree& tree, const detail::PacketTracer<W>& tracer,
                   std::span<const Ray> rays, const StreamOutput& out) {
-    std::array<std::uint32_t, kChunk> order;
-    std::array<std::uint8_t, kChunk> octant;
+    StreamScratch& scratch = thread_scratch();
+    scratch.reserve(std::min(kChunk, rays.size()));
+    const RayKey key_of(tree.bounds());
     RayPacket<W> packet;
     HitPacket<W> hits;
     for (std::size_t base = 0; base < rays.size(); base += kChunk) {
         const std::size_t n = std::min(kChunk, rays.size() - base);
-        // Counting sort of the chunk by octant.
-        std::array<std::uint32_t, 9> start{};
         for (std::size_t i = 0; i < n; ++i) {
-            octant[i] = static_cast<std::uint8_t>(octant_of(rays[base + i]));
-            ++start[octant[i] + 1];
+            scratch.key[i] = key_of(rays[base + i]);
+            scratch.index[i] = static_cast<std::uint32_t>(base + i);
         }
-        for (int o = 0; o < 8; ++o)
-            start[o + 1] += start[o];
-        std::array<std::uint32_t, 8> next;
-        std::copy(start.begin(), start.begin() + 8, next.begin());
-        for (std::size_t i = 0; i < n; ++i)
-            order[next[octant[i]]++] = static_cast<std::uint32_t>(base + i);
-
-        // Packets never straddle two octants.
-        for (int o = 0; o < 8; ++o) {
-            for (std::uint32_t first = start[o]; first < start[o + 1]; first += W) {
-                const int lanes =
-                    static_cast<int>(std::min<std::uint32_t>(W, start[o + 1] - first));
+        radix_sort(scratch, n);
+        const std::uint32_t* order = scratch.index.data();
+        const std::uint32_t* key = scratch.key.data();
+        // Packets of up to W consecutive sorted rays, never straddling two octants.
+        for (std::size_t first = 0; first < n;) {
+            const std::uint32_t octant = key[first] >> kMortonBits;
+            int lanes = 1;
+            while (lanes < W && first + lanes < n && key[first + lanes] >> kMortonBits == octant)
+                ++lanes;
+            for (int lane = 0; lane < lanes; ++lane)
+                set_ray(packet, lane, rays[order[first + lane]]);
+            const std::uint32_t valid = (1u << lanes) - 1u;
+            if constexpr (AnyHit) {
+                const std::uint32_t occluded =
+                    tracer.occluded(tree, packet, nullptr, valid, nullptr);
                 for (int lane = 0; lane < lanes; ++lane)
-                    set_ray(packet, lane, rays[order[first + lane]]);
-                if constexpr (AnyHit) {
-                    const std::uint32_t occluded =
-                        tracer.occluded(tree, packet, nullptr, (1u << lanes) - 1u, nullptr);
-                    for (int lane = 0; lane < lanes; ++lane)
-                        out.occluded[order[first + lane]] = (occluded >> lane) & 1u;
-                } else {
-                    clear_hits(hits);
-                    tracer.intersect(tree, packet, &hits, (1u << lanes) - 1u, nullptr);
-                    for (int lane = 0; lane < lanes; ++lane)
-                        out.hits[order[first + lane]] =
-                            hits.prim_id[lane] == kInvalidPrim ? Hit{} : hit_at(packet, hits, lane);
-                }
+                    out.occluded[order[first + lane]] = (occluded >> lane) & 1u;
+            } else {
+                clear_hits(hits);
+                tracer.intersect(tree, packet, &hits, valid, nullptr);
+                for (int lane = 0; lane < lanes; ++lane)
+                    out.hits[order[first + lane]] =
+                        hits.prim_id[lane] == kInvalidPrim ? Hit{} : hit_at(packet, hits, lane);
             }
+            first += lanes;
         }
     }
 }

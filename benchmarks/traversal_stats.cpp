@@ -1,0 +1,338 @@
+// kdpack-traversal-stats: what packet traversal does and costs on real scenes
+// (docs/traversal.md). For each scene it traces primary camera rays as single rays and as
+// 4-, 8- and 16-wide packets (2x2, 4x2, 4x4 pixel blocks) and prints
+//   - with KDPACK_STATS=ON: inner steps, leaves and triangle tests per ray and the average
+//     number of active lanes per visited node;
+//   - always: single-thread Mrays/s (per second of thread CPU time, median of --reps) of single
+//   rays, packets and the
+//     stream API, for primary rays and for one-bounce diffuse rays, whose packets mix
+//     direction signs (the sign-coherence measurement), in pixel order and shuffled.
+// Results are validated against the single-ray traversal before any time is printed.
+//
+//   kdpack-traversal-stats [--size N] [--reps N] [--isa NAME] [scene files or shared names...]
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <exception>
+#include <filesystem>
+#include <optional>
+#include <random>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "kdpack/kdpack.hpp"
+#include "kdpack_tools/mesh_io.hpp"
+#include "kdpack_tools/random.hpp"
+
+namespace {
+
+using namespace kdpack;
+
+struct Options {
+    int size = 512;
+    int reps = 5;
+    std::optional<Isa> isa;
+    std::vector<std::string> scenes;
+};
+
+[[noreturn]] void usage(const char* why) {
+    std::fprintf(stderr,
+                 "kdpack-traversal-stats: %s\n"
+                 "usage: kdpack-traversal-stats [--size N] [--reps N] [--isa NAME] "
+                 "[scene files or shared scene names...]\n",
+                 why);
+    std::exit(2);
+}
+
+Options parse(int argc, char** argv) {
+    Options o;
+    for (int i = 1; i < argc; ++i) {
+        const std::string_view arg = argv[i];
+        const auto value = [&]() -> const char* {
+            if (i + 1 >= argc) usage("missing value");
+            return argv[++i];
+        };
+        if (arg == "--size") {
+            o.size = std::atoi(value());
+        } else if (arg == "--reps") {
+            o.reps = std::atoi(value());
+        } else if (arg == "--isa") {
+            o.isa = parse_isa(value());
+            if (!o.isa) usage("unknown ISA");
+        } else if (arg.starts_with("--")) {
+            usage("unknown option");
+        } else {
+            o.scenes.emplace_back(arg);
+        }
+    }
+    if (o.size < 16 || o.size % 16 != 0) usage("--size must be a positive multiple of 16");
+    if (o.reps < 1) usage("--reps must be >= 1");
+    if (o.scenes.empty()) o.scenes = {"conference.ply.gz", "sponza-dabrovic.ply.gz"};
+    return o;
+}
+
+/// The primary views of kdpack-bench (its table: the room of conference, Sponza's atrium).
+struct View {
+    Point3 eye, target;
+    float vfov_deg;
+};
+
+View view_for(const std::string& name, const Box3& b) {
+    if (name == "conference") return {{-900, 450, -900}, {800, 150, 300}, 65.0f};
+    if (name == "sponza-dabrovic") return {{-14, 3, 0}, {10, 6, 0}, 70.0f};
+    const Vec3 d = b.diagonal();
+    const Point3 c = b.center();
+    return {c + Vec3{0.1f * d.x, 0.4f * d.y, 1.6f * std::max({d.x, d.y, d.z})}, c, 45.0f};
+}
+
+/// Primary rays of a size x size image, grouped as W-ray pixel blocks (W = 1, 4, 8, 16:
+/// 1x1, 2x2, 4x2, 4x4) in row-major block order, so consecutive runs of W are packets.
+std::vector<Ray> primary_rays(const View& view, int size, int w) {
+    const int bw = w == 1 ? 1 : (w == 4 ? 2 : 4), bh = w / bw;
+    const Vec3 forward = normalize(view.target - view.eye);
+    const Vec3 right = normalize(cross(forward, Vec3{0, 1, 0}));
+    const Vec3 up = cross(right, forward);
+    const float s = std::tan(view.vfov_deg * 3.14159265f / 360.0f);
+    std::vector<Ray> rays;
+    rays.reserve(std::size_t(size) * size);
+    for (int by = 0; by < size; by += bh)
+        for (int bx = 0; bx < size; bx += bw)
+            for (int y = by; y < by + bh; ++y)
+                for (int x = bx; x < bx + bw; ++x) {
+                    const float sx = (2.0f * (x + 0.5f) / size - 1.0f) * s;
+                    const float sy = (1.0f - 2.0f * (y + 0.5f) / size) * s;
+                    rays.push_back(
+                        Ray::half_line(view.eye, normalize(forward + sx * right + sy * up)));
+                }
+    return rays;
+}
+
+/// One cosine-distributed bounce from every primary hit (rays that missed are dropped), in
+/// the order of the primary rays. Origins are offset along the normal by 1e-4 of the scene.
+std::vector<Ray> diffuse_rays(const Scene& scene, const tools::Mesh& mesh,
+                              const std::vector<Ray>& primary) {
+    tools::Rng rng(7);
+    const float eps = 1e-4f * length(scene.bounds().diagonal());
+    std::vector<Ray> rays;
+    for (Ray ray : primary) {
+        Hit hit;
+        if (!scene.intersect(ray, hit)) continue;
+        const MeshView v = mesh.view();
+        const Point3 a = v.corner(hit.prim, 0);
+        Vec3 n = normalize(cross(v.corner(hit.prim, 1) - a, v.corner(hit.prim, 2) - a));
+        if (dot(n, ray.direction) > 0.0f) n = -n;
+        const float u1 = rng.uniform(), u2 = rng.uniform();
+        const float r = std::sqrt(u1), phi = 6.2831853f * u2;
+        const Vec3 t =
+            normalize(std::fabs(n.x) > 0.5f ? cross(n, Vec3{0, 1, 0}) : cross(n, Vec3{1, 0, 0}));
+        const Vec3 b = cross(n, t);
+        const Vec3 d = r * std::cos(phi) * t + r * std::sin(phi) * b +
+                       std::sqrt(std::max(0.0f, 1.0f - u1)) * n;
+        rays.push_back(Ray::half_line(ray.at(hit.t) + eps * n, d));
+    }
+    return rays;
+}
+
+/// The results of a tracing mode: closest hit per ray.
+using Results = std::vector<Hit>;
+
+Results trace_single(const Scene& scene, const std::vector<Ray>& rays) {
+    Results out(rays.size());
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+        Ray ray = rays[i];
+        scene.intersect(ray, out[i]);
+    }
+    return out;
+}
+
+template <int W>
+Results trace_packets(const Scene& scene, const std::vector<Ray>& rays,
+                      PacketTraversalStats* stats) {
+    Results out(rays.size());
+    RayPacket<W> p;
+    HitPacket<W> h;
+    for (std::size_t base = 0; base < rays.size(); base += W) {
+        const int n = static_cast<int>(std::min<std::size_t>(W, rays.size() - base));
+        int valid[W];
+        for (int i = 0; i < W; ++i) {
+            valid[i] = i < n ? -1 : 0;
+            if (i < n) set_ray(p, i, rays[base + i]);
+        }
+        clear_hits(h);
+        if (stats)
+            scene.intersect(p, h, valid, *stats);
+        else
+            scene.intersect(p, h, valid);
+        for (int i = 0; i < n; ++i)
+            out[base + i] = h.prim_id[i] == kInvalidPrim ? Hit{} : hit_at(p, h, i);
+    }
+    return out;
+}
+
+Results trace_stream(const Scene& scene, const std::vector<Ray>& rays) {
+    Results out(rays.size());
+    scene.intersect(rays, out);
+    return out;
+}
+
+/// Rays whose result differs from the reference in hit/miss or in t.
+std::size_t mismatches(const Results& a, const Results& b) {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < a.size(); ++i)
+        n += a[i].valid() != b[i].valid() || (a[i].valid() && a[i].t != b[i].t);
+    return n;
+}
+
+/// CPU time of the calling thread: on a shared, loaded machine it does not count the time
+/// the thread waits for a core, which wall-clock time would.
+double thread_seconds() {
+    timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+/// Median Mrays/s (rays per second of thread CPU time) of `reps` runs of trace(), after checking
+/// its results against `reference`.
+template <class Trace>
+double mrays_per_s(const char* mode, std::size_t rays, int reps, const Results& reference,
+                   Trace&& trace) {
+    const std::size_t bad = mismatches(trace(), reference);
+    if (bad != 0) {
+        std::fprintf(stderr, "%s: %zu of %zu rays disagree with the single-ray traversal\n", mode,
+                     bad, rays);
+        std::exit(1);
+    }
+    std::vector<double> rates;
+    for (int r = 0; r < reps; ++r) {
+        const double start = thread_seconds();
+        const Results out = trace();
+        rates.push_back(rays / (thread_seconds() - start) * 1e-6);
+    }
+    std::sort(rates.begin(), rates.end());
+    return rates[rates.size() / 2];
+}
+
+/// Direction octants per packet: fraction of sign-coherent W-packets and mean octants.
+template <int W>
+void print_octants(const std::vector<Ray>& rays) {
+    std::size_t coherent = 0, packets = 0, octants = 0;
+    for (std::size_t base = 0; base + W <= rays.size(); base += W, ++packets) {
+        unsigned seen = 0;
+        for (int i = 0; i < W; ++i) {
+            const Vec3 d = rays[base + i].direction;
+            seen |= 1u << (std::signbit(d.x) | std::signbit(d.y) << 1 | std::signbit(d.z) << 2);
+        }
+        octants += std::popcount(seen);
+        coherent += std::popcount(seen) == 1;
+    }
+    std::printf("| %d | %.1f %% | %.2f |\n", W, 100.0 * coherent / packets,
+                double(octants) / packets);
+}
+
+void print_stats_row(const char* mode, const PacketTraversalStats& s, int w) {
+    const double rays = static_cast<double>(s.rays);
+    std::printf("| %s | %.2f | %.2f | %.2f | %.2f | %.2f (%.0f %%) |\n", mode, s.inner_steps / rays,
+                s.leaves / rays, s.triangle_tests / rays, s.lane_triangle_tests / rays,
+                s.average_active_lanes(), 100.0 * s.average_active_lanes() / w);
+}
+
+void run_scene(const std::string& arg, const Options& options) {
+    const std::optional<std::filesystem::path> path =
+        arg.find('/') == std::string::npos ? tools::shared_scene(arg) : std::filesystem::path(arg);
+    if (!path) throw Error(ErrorCode::io, arg + ": not found in KDPACK_SCENES_DIR or ../shared");
+    const tools::Mesh mesh = tools::load_mesh(*path);
+    SceneOptions scene_options;
+    scene_options.isa = options.isa;
+    const Scene scene(mesh.view(), scene_options);
+    const View view = view_for(mesh.name, scene.bounds());
+    const std::size_t n = std::size_t(options.size) * options.size;
+    std::printf("\n## %s (%zu triangles), %dx%d primary rays, ISA %s\n\n", mesh.name.c_str(),
+                mesh.triangle_count(), options.size, options.size,
+                std::string(isa_name(scene.isa())).c_str());
+
+    if (KdTree::kStatsEnabled) {
+        std::printf("| mode | inner steps / ray | leaves / ray | packet-triangle tests / ray "
+                    "| lane-triangle tests / ray | active lanes per node |\n"
+                    "|---|---|---|---|---|---|\n");
+        KdTraversalStats single;
+        for (Ray ray : primary_rays(view, options.size, 1)) {
+            Hit hit;
+            scene.tree().intersect(ray, hit, single);
+        }
+        const PacketTraversalStats as_packet{n,
+                                             n,
+                                             single.inner_steps,
+                                             single.leaves,
+                                             single.triangle_tests,
+                                             single.triangle_tests,
+                                             single.inner_steps + single.leaves};
+        print_stats_row("single", as_packet, 1);
+        PacketTraversalStats s4, s8, s16;
+        trace_packets<4>(scene, primary_rays(view, options.size, 4), &s4);
+        trace_packets<8>(scene, primary_rays(view, options.size, 8), &s8);
+        trace_packets<16>(scene, primary_rays(view, options.size, 16), &s16);
+        print_stats_row("packet4", s4, 4);
+        print_stats_row("packet8", s8, 8);
+        print_stats_row("packet16", s16, 16);
+        std::printf("\n(KDPACK_STATS build: the timings below include the counting.)\n");
+    }
+
+    const std::vector<Ray> primary16 = primary_rays(view, options.size, 16);
+    const std::vector<Ray> diffuse = diffuse_rays(scene, mesh, primary16);
+    std::vector<Ray> shuffled = diffuse;
+    std::shuffle(shuffled.begin(), shuffled.end(), std::mt19937(3));
+    std::printf("\nSign coherence of diffuse-ray packets (%zu rays in pixel order):\n\n"
+                "| W | sign-coherent packets | octants per packet |\n|---|---|---|\n",
+                diffuse.size());
+    print_octants<4>(diffuse);
+    print_octants<8>(diffuse);
+    print_octants<16>(diffuse);
+
+    std::printf("\nSingle-thread Mrays/s (thread CPU time, median of %d):\n\n"
+                "| rays | single | packet4 | packet8 | packet16 | stream |\n"
+                "|---|---|---|---|---|---|\n",
+                options.reps);
+    const auto row = [&](const char* name, const std::vector<Ray>& r4, const std::vector<Ray>& r8,
+                         const std::vector<Ray>& r16) {
+        const int reps = options.reps;
+        const Results ref4 = trace_single(scene, r4), ref8 = trace_single(scene, r8),
+                      ref16 = trace_single(scene, r16);
+        const double single = mrays_per_s("single", r16.size(), reps, ref16,
+                                          [&] { return trace_single(scene, r16); });
+        const double p4 = mrays_per_s("packet4", r4.size(), reps, ref4,
+                                      [&] { return trace_packets<4>(scene, r4, nullptr); });
+        const double p8 = mrays_per_s("packet8", r8.size(), reps, ref8,
+                                      [&] { return trace_packets<8>(scene, r8, nullptr); });
+        const double p16 = mrays_per_s("packet16", r16.size(), reps, ref16,
+                                       [&] { return trace_packets<16>(scene, r16, nullptr); });
+        const double stream = mrays_per_s("stream", r16.size(), reps, ref16,
+                                          [&] { return trace_stream(scene, r16); });
+        std::printf("| %s | %.2f | %.2f | %.2f | %.2f | %.2f |\n", name, single, p4, p8, p16,
+                    stream);
+    };
+    row("primary", primary_rays(view, options.size, 4), primary_rays(view, options.size, 8),
+        primary16);
+    row("diffuse, pixel order", diffuse, diffuse, diffuse);
+    row("diffuse, shuffled", shuffled, shuffled, shuffled);
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    const Options options = parse(argc, argv);
+    try {
+        std::printf("# kdpack-traversal-stats: selected ISA %s, KDPACK_STATS %s\n",
+                    std::string(isa_name(options.isa.value_or(selected_isa()))).c_str(),
+                    KdTree::kStatsEnabled ? "on" : "off");
+        for (const std::string& scene : options.scenes)
+            run_scene(scene, options);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "kdpack-traversal-stats: %s\n", e.what());
+        return 1;
+    }
+    return 0;
+}
