@@ -54,6 +54,8 @@ std::string file_stem(const std::string& path) {
 
 BenchScene setup_scene(const Options& options, const Progress& progress) {
     BenchScene scene;
+    // A malformed --camera is reported before the (possibly slow) scene load.
+    interim::View view = options.camera ? parse_camera(*options.camera) : interim::View{};
     if (options.scene.empty()) {
         progress.step("scene: generating the built-in procedural scene");
         scene.mesh = tools::default_scene();
@@ -67,8 +69,7 @@ BenchScene setup_scene(const Options& options, const Progress& progress) {
     scene.bounds = scene.mesh.bounds();
     const Vec3 d = scene.bounds.diagonal();
     scene.diagonal = std::sqrt(double(d.x) * d.x + double(d.y) * d.y + double(d.z) * d.z);
-    const interim::View view = options.camera ? parse_camera(*options.camera)
-                                              : interim::view_for(scene.name, scene.bounds);
+    if (!options.camera) view = interim::view_for(scene.name, scene.bounds);
     scene.camera = interim::Camera::look_at(view.eye, view.target, view.vfov_deg);
     scene.view_text = describe(view);
     return scene;
