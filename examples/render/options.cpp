@@ -5,7 +5,9 @@
 
 #include <cxxopts.hpp>
 
+#include "kdpack/error.hpp"
 #include "kdpack/kd_tree.hpp"
+#include "kdpack_tools/camera.hpp"
 
 namespace kdpack::render {
 
@@ -92,7 +94,14 @@ std::optional<RenderOptions> parse_options(int argc, char** argv) {
     options.output = result["output"].as<std::string>();
     options.width = positive(result, "width", 16384);
     options.height = positive(result, "height", 16384);
-    if (result.count("camera") != 0) options.camera = result["camera"].as<std::string>();
+    if (result.count("camera") != 0) {
+        options.camera = result["camera"].as<std::string>();
+        try {
+            tools::parse_view(options.camera); // reject a bad view before loading the scene
+        } catch (const Error& e) {
+            throw std::invalid_argument(e.what());
+        }
+    }
     options.threads = positive(result, "threads", 256);
     options.spp = positive(result, "spp", 1024);
     options.ao_samples = positive(result, "ao-samples", 1024);
