@@ -10,6 +10,8 @@ add_library(kdpack_support STATIC
   src/off_reader.cpp
   src/ply_reader.cpp
   src/procedural.cpp
+  src/camera.cpp
+  src/workloads.cpp
 )
 add_library(kdpack::support ALIAS kdpack_support)
 target_include_directories(kdpack_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
@@ -27,3 +29,10 @@ if(KDPACK_WITH_EMBREE)
   target_link_libraries(kdpack_support PUBLIC embree)
   target_compile_definitions(kdpack_support PUBLIC KDPACK_HAS_EMBREE=1)
 endif()
+
+# kdpack-views: depth-shaded PNGs of the camera table's views, to check them by eye.
+find_path(KDPACK_STB_INCLUDE_DIR stb/stb_image_write.h REQUIRED)
+find_library(KDPACK_STB_LIBRARY stb REQUIRED) # libstb-dev: the library holds the implementations
+add_executable(kdpack-views tools/kdpack_views.cpp)
+target_include_directories(kdpack-views PRIVATE ${KDPACK_STB_INCLUDE_DIR})
+target_link_libraries(kdpack-views PRIVATE kdpack_support ${KDPACK_STB_LIBRARY} kdpack_warnings)

@@ -13,3 +13,5 @@ if(KDPACK_WITH_EMBREE)
                   LABELS "support;fast")
 endif()
 kdpack_add_test(parallel_test SOURCES parallel_test.cpp LIBS kdpack::kdpack LABELS "support;fast")
+kdpack_add_test(camera_workloads_test SOURCES camera_workloads_test.cpp LIBS kdpack::support
+                LABELS "support;fast")
