@@ -2,3 +2,7 @@
 # regression tests of fuzzer findings. Label "reliability"; the 10^6-triangle gates are "slow".
 kdpack_add_test(bad_input_test SOURCES bad_input_test.cpp LIBS kdpack::kdpack
                 LABELS "reliability" TIMEOUT 300)
+kdpack_add_test(watertight_gates_test SOURCES watertight_gates_test.cpp LIBS kdpack::kdpack
+                LABELS "reliability" TIMEOUT 300)
+kdpack_add_test(watertight_gates_slow_test SOURCES watertight_gates_slow_test.cpp
+                LIBS kdpack::kdpack LABELS "reliability;slow" TIMEOUT 1800)

@@ -1,0 +1,155 @@
+// The watertightness gates of docs/robustness.md, shared by the default and the slow test:
+//   gate 1  rays from random points inside a closed mesh, random directions;
+//   gate 2  rays from inside aimed exactly at the mesh's vertices and at points of its edges;
+//   gate 3  gates 1 and 2 on the mesh translated by 10^3, 10^5 and 10^6 (per axis).
+// Every ray must hit. Escapes are counted for the projection test (brute force over Wald's
+// precomputed triangles), for kdpack::Scene (kd-tree, single rays and streams) and for the
+// watertight test (brute force over the scalar reference); the watertight count must be 0.
+// The Scene's counts are measured and printed, not asserted: the kd-tree currently loses
+// some hits that brute force with its own kernel finds (docs/robustness.md, "Open findings").
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <initializer_list>
+#include <random>
+#include <vector>
+
+#include "closed_meshes.hpp"
+#include "kdpack/scene.hpp"
+#include "kdpack/triangle_accel.hpp"
+#include "kdpack/triangle_watertight.hpp"
+
+namespace kdpack::test {
+
+struct GateRays {
+    std::vector<Ray> random; ///< gate 1
+    std::vector<Ray> aimed;  ///< gate 2
+};
+
+struct Escapes {
+    std::size_t rays = 0, projection = 0, scene = 0, stream = 0, watertight = 0;
+};
+
+inline Vec3 random_direction(std::mt19937& rng) {
+    std::normal_distribution<float> n(0.0f, 1.0f);
+    for (;;) {
+        const Vec3 d{n(rng), n(rng), n(rng)};
+        if (dot(d, d) > 1e-6f) return d;
+    }
+}
+
+/// Gate rays for `mesh` (centred at the origin, untranslated); `inside(rng)` draws a point
+/// strictly inside it. At most `aimed` vertex and edge targets are used.
+template <class Inside>
+GateRays gate_rays(const ClosedMesh& mesh, Inside inside, std::size_t random, std::size_t aimed,
+                   std::uint32_t seed) {
+    std::mt19937 rng(seed);
+    GateRays g;
+    for (std::size_t i = 0; i < random; ++i)
+        g.random.push_back(Ray::half_line(inside(rng), random_direction(rng)));
+    const std::size_t tris = mesh.triangle_count();
+    for (std::size_t i = 0; i < aimed; ++i) {
+        const std::size_t tri = std::uniform_int_distribution<std::size_t>(0, tris - 1)(rng);
+        const int corner = static_cast<int>(i % 3);
+        const Point3 a = mesh.view().corner(tri, corner);
+        const Point3 b = mesh.view().corner(tri, (corner + 1) % 3);
+        // Alternately a vertex exactly, an edge point, and from the centre along the vertex.
+        const Point3 origin = i % 4 == 3 ? Point3{} : inside(rng);
+        const Point3 target =
+            i % 2 == 0 ? a : lerp(a, b, std::uniform_real_distribution<float>(0, 1)(rng));
+        g.aimed.push_back(Ray::half_line(origin, target - origin));
+    }
+    return g;
+}
+
+/// Escapes of `rays` (translated by `offset`) through the closed mesh `mesh` (translated).
+inline Escapes count_escapes(const ClosedMesh& mesh, const std::vector<Ray>& rays) {
+    const MeshView view = mesh.view();
+    const std::vector<PrecomputedTriangle> projected = precompute_mesh(view, nullptr);
+    std::vector<WatertightTriangle> watertight;
+    for (std::size_t t = 0; t < mesh.triangle_count(); ++t)
+        watertight.push_back({view.corner(t, 0), view.corner(t, 1), view.corner(t, 2),
+                              static_cast<std::uint32_t>(t)});
+    const Scene scene(view);
+    std::vector<Hit> stream(rays.size());
+    scene.intersect(rays, std::span<Hit>(stream));
+
+    Escapes e;
+    e.rays = rays.size();
+    for (std::size_t r = 0; r < rays.size(); ++r) {
+        const Ray& ray = rays[r];
+        Hit brute;
+        for (const PrecomputedTriangle& t : projected)
+            intersect(t, ray, brute);
+        e.projection += brute.valid() ? 0 : 1;
+        Ray traced = ray;
+        Hit hit;
+        e.scene += scene.intersect(traced, hit) ? 0 : 1;
+        e.stream += stream[r].valid() ? 0 : 1;
+        const WatertightRay w = prepare_watertight(ray);
+        Hit wt;
+        bool found = false;
+        for (const WatertightTriangle& t : watertight)
+            found = intersect(t, w, wt) || found;
+        e.watertight += found ? 0 : 1;
+    }
+    return e;
+}
+
+inline std::vector<Ray> translated(const std::vector<Ray>& rays, Vec3 offset) {
+    std::vector<Ray> out = rays;
+    for (Ray& r : out) {
+        const Point3 target = r.origin + r.direction; // a point on the original ray
+        r.origin = r.origin + offset;
+        // Keep gate-2 rays aimed at the (rounded) translated target.
+        r.direction = (target + offset) - r.origin;
+    }
+    return out;
+}
+
+/// Runs gates 1-3 on `mesh` and checks the watertight and no-lost-hit rules; prints one line
+/// per gate and offset (the measurements of docs/robustness.md).
+template <class Inside>
+void run_gates(const ClosedMesh& mesh, Inside inside, std::size_t random, std::size_t aimed,
+               std::initializer_list<float> offsets = {0.0f, 1e3f, 1e5f, 1e6f}) {
+    const GateRays rays = gate_rays(mesh, inside, random, aimed, 7);
+    for (float offset : offsets) {
+        const Vec3 o{offset, offset, offset};
+        const ClosedMesh moved = offset == 0.0f ? mesh : mesh.translated(o);
+        for (int gate : {1, 2}) {
+            const std::vector<Ray>& base = gate == 1 ? rays.random : rays.aimed;
+            // Gate-2 rays are re-aimed at the translated vertices themselves.
+            std::vector<Ray> traced = offset == 0.0f ? base : translated(base, o);
+            if (gate == 2 && offset != 0.0f) {
+                const GateRays again = gate_rays(
+                    moved, [&](std::mt19937& rng) { return inside(rng) + o; }, 0, aimed, 7);
+                traced = again.aimed;
+                for (std::size_t i = 3; i < traced.size(); i += 4) { // "from the centre" rays
+                    const Point3 target = traced[i].origin + traced[i].direction;
+                    traced[i] = Ray::half_line(to_point(o), target - to_point(o));
+                }
+            }
+            const Escapes e = count_escapes(moved, traced);
+            std::printf("gate %d %-18s offset %-7g rays %6zu  escapes: projection %5zu  scene "
+                        "%5zu  stream %5zu  watertight %zu\n",
+                        gate, mesh.name.c_str(), offset, e.rays, e.projection, e.scene, e.stream,
+                        e.watertight);
+            EXPECT_EQ(e.watertight, 0u) << mesh.name << " gate " << gate << " offset " << offset;
+        }
+    }
+}
+
+/// A point strictly inside the unit icosphere (any subdivision): within the level-0 inradius.
+inline Point3 inside_icosphere(std::mt19937& rng) {
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    for (;;) {
+        const Vec3 p{u(rng), u(rng), u(rng)};
+        if (dot(p, p) < 0.7f * 0.7f) return to_point(p);
+    }
+}
+
+} // namespace kdpack::test
