@@ -4,7 +4,7 @@
 // scenes and prints time / (N log2 N), which stays flat for an O(N log N) build.
 //
 //   kdpack-build-stats [--kt X] [--ki X] [--bonus X] [--max-depth N] [--threads N]
-//                      [--rays N] [--scaling MAX] [--shared] [mesh files...]
+//                      [--rays N] [--scaling MAX | --soup N] [--shared] [mesh files...]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -27,6 +27,7 @@ struct Options {
     KdBuildOptions build;
     std::size_t rays = 0;
     std::size_t scaling_max = 0;
+    bool scaling_only_max = false; ///< --soup N: just the N-triangle soup
     std::vector<std::string> meshes;
 };
 
@@ -34,7 +35,7 @@ struct Options {
     std::fprintf(stderr,
                  "kdpack-build-stats: %s\n"
                  "usage: kdpack-build-stats [--kt X] [--ki X] [--bonus X] [--max-depth N]\n"
-                 "       [--threads N] [--rays N] [--scaling MAX_TRIANGLES] [--shared] "
+                 "       [--threads N] [--rays N] [--scaling MAX | --soup N] [--shared] "
                  "[mesh files...]\n",
                  why);
     std::exit(2);
@@ -62,7 +63,10 @@ Options parse(int argc, char** argv) {
             o.rays = std::strtoull(value(), nullptr, 10);
         else if (arg == "--scaling")
             o.scaling_max = std::strtoull(value(), nullptr, 10);
-        else if (arg == "--shared") {
+        else if (arg == "--soup") {
+            o.scaling_max = std::strtoull(value(), nullptr, 10);
+            o.scaling_only_max = true;
+        } else if (arg == "--shared") {
             for (const char* name : {"cornell_box", "teapot", "dragon_res3", "sponza-dabrovic",
                                      "bunny", "sibenik", "dragon_res2", "conference", "dragon"}) {
                 const auto path = tools::shared_scene(std::string(name) + ".ply.gz");
@@ -211,7 +215,7 @@ void run_scaling(const Options& o) {
     std::printf("| triangles | build s (wall) | build s (CPU) | CPU ns per N log2 N | refs/tri | "
                 "nodes |\n|---:|---:|---:|---:|---:|---:|\n");
     std::vector<std::size_t> sizes;
-    for (std::size_t n = 1000; n < o.scaling_max; n *= 4)
+    for (std::size_t n = 1000; n < o.scaling_max && !o.scaling_only_max; n *= 4)
         sizes.push_back(n);
     sizes.push_back(o.scaling_max);
     for (const std::size_t n : sizes) {
