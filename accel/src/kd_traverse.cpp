@@ -40,7 +40,7 @@ template <bool AnyHit, bool Count>
 bool KdTree::traverse(const Ray& ray, Hit& hit, KdTraversalStats* stats) const {
     if (blocks_.empty() || !traceable(ray)) return false;
     const Vec3 inv_dir{1.0f / ray.direction.x, 1.0f / ray.direction.y, 1.0f / ray.direction.z};
-    const Interval range = kdpack::intersect(bounds_, ray, inv_dir);
+    const Interval range = kdpack::intersect(clip_bounds_, ray, inv_dir);
     if (range.empty()) return false;
 
     // The depth limit bounds the stack: at most one entry is pushed per level.

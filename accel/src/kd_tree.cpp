@@ -1,6 +1,8 @@
 // KdTree::build: validation and precomputation, the event-sweep build, flattening, report.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "kd_build_tree.hpp"
@@ -20,6 +22,23 @@ void validate(const KdBuildOptions& o) {
         fail("KdBuildOptions::empty_bonus must lie in (0, 1]");
     if (o.max_depth < 0) fail("KdBuildOptions::max_depth must be >= 0 (0 = automatic)");
     if (o.threads < 0) fail("KdBuildOptions::threads must be >= 0 (0 = automatic)");
+}
+
+/// `box` grown by 16 ulps of its largest coordinate magnitude on every side: far more than
+/// the rounding of a slab distance, far less than any feature of the scene.
+Box3 padded(const Box3& box) {
+    if (box.empty()) return box;
+    float scale = 0.0f;
+    for (int axis = 0; axis < 3; ++axis)
+        scale = std::max({scale, std::fabs(box.lo[axis]), std::fabs(box.hi[axis])});
+    const float pad =
+        16.0f * std::numeric_limits<float>::epsilon() * scale + std::numeric_limits<float>::min();
+    Box3 out = box;
+    for (int axis = 0; axis < 3; ++axis) {
+        out.lo[axis] -= pad;
+        out.hi[axis] += pad;
+    }
+    return out;
 }
 
 } // namespace
@@ -49,6 +68,7 @@ KdTree KdTree::build(const MeshView& mesh, const KdBuildOptions& options) {
     }
     detail::flatten_kd_tree<kBlockWidth>(built, tris, tree.bounds_, options, tree.nodes_,
                                          tree.blocks_, tree.report_);
+    tree.clip_bounds_ = padded(tree.bounds_);
     tree.report_.build_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return tree;

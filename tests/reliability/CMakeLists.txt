@@ -6,3 +6,5 @@ kdpack_add_test(watertight_gates_test SOURCES watertight_gates_test.cpp LIBS kdp
                 LABELS "reliability" TIMEOUT 300)
 kdpack_add_test(watertight_gates_slow_test SOURCES watertight_gates_slow_test.cpp
                 LIBS kdpack::kdpack LABELS "reliability;slow" TIMEOUT 1800)
+kdpack_add_test(kd_robustness_test SOURCES kd_robustness_test.cpp LIBS kdpack::kdpack
+                LABELS "reliability" TIMEOUT 300)

@@ -72,6 +72,13 @@ class KdTree {
     Box3 bounds() const {
         return bounds_;
     }
+    /// bounds() grown outward by a few ulps of the scene's largest coordinate. Traversals clip
+    /// rays to this box: a ray that only touches the exact box at an edge or corner (a hit on
+    /// the scene's outermost vertex) gets an entry a rounding ulp past its exit against the
+    /// exact box and would be lost.
+    Box3 clip_bounds() const {
+        return clip_bounds_;
+    }
     /// The flattened nodes; node 0 is the root. Empty for a default-constructed tree.
     std::span<const KdNode> nodes() const {
         return nodes_;
@@ -88,6 +95,7 @@ class KdTree {
     AlignedVector<KdNode> nodes_;
     TriangleBlockVector<kBlockWidth> blocks_;
     Box3 bounds_;
+    Box3 clip_bounds_;
     KdBuildReport report_;
 };
 
