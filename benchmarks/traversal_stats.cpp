@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "kdpack/kdpack.hpp"
+#include "kdpack_tools/camera.hpp"
 #include "kdpack_tools/mesh_io.hpp"
 #include "kdpack_tools/random.hpp"
 
@@ -75,39 +76,20 @@ Options parse(int argc, char** argv) {
     return o;
 }
 
-/// The primary views of kdpack-bench (its table: the room of conference, Sponza's atrium).
-struct View {
-    Point3 eye, target;
-    float vfov_deg;
-};
-
-View view_for(const std::string& name, const Box3& b) {
-    if (name == "conference") return {{-900, 450, -900}, {800, 150, 300}, 65.0f};
-    if (name == "sponza-dabrovic") return {{-14, 3, 0}, {10, 6, 0}, 70.0f};
-    const Vec3 d = b.diagonal();
-    const Point3 c = b.center();
-    return {c + Vec3{0.1f * d.x, 0.4f * d.y, 1.6f * std::max({d.x, d.y, d.z})}, c, 45.0f};
-}
-
-/// Primary rays of a size x size image, grouped as W-ray pixel blocks (W = 1, 4, 8, 16:
-/// 1x1, 2x2, 4x2, 4x4) in row-major block order, so consecutive runs of W are packets.
-std::vector<Ray> primary_rays(const View& view, int size, int w) {
+/// Primary rays of a size x size image from support's per-scene view table, grouped as
+/// W-ray pixel blocks (W = 1, 4, 8, 16: 1x1, 2x2, 4x2, 4x4) in row-major block order, so
+/// consecutive runs of W are packets.
+std::vector<Ray> primary_rays(const tools::View& view, int size, int w) {
     const int bw = w == 1 ? 1 : (w == 4 ? 2 : 4), bh = w / bw;
-    const Vec3 forward = normalize(view.target - view.eye);
-    const Vec3 right = normalize(cross(forward, Vec3{0, 1, 0}));
-    const Vec3 up = cross(right, forward);
-    const float s = std::tan(view.vfov_deg * 3.14159265f / 360.0f);
+    const tools::PinholeCamera camera(view, 1.0f);
+    const std::size_t n = static_cast<std::size_t>(size);
     std::vector<Ray> rays;
-    rays.reserve(std::size_t(size) * size);
+    rays.reserve(n * n);
     for (int by = 0; by < size; by += bh)
         for (int bx = 0; bx < size; bx += bw)
             for (int y = by; y < by + bh; ++y)
-                for (int x = bx; x < bx + bw; ++x) {
-                    const float sx = (2.0f * (x + 0.5f) / size - 1.0f) * s;
-                    const float sy = (1.0f - 2.0f * (y + 0.5f) / size) * s;
-                    rays.push_back(
-                        Ray::half_line(view.eye, normalize(forward + sx * right + sy * up)));
-                }
+                for (int x = bx; x < bx + bw; ++x)
+                    rays.push_back(camera.pixel_ray(x, y, n, n));
     return rays;
 }
 
@@ -248,11 +230,11 @@ void run_scene(const std::string& arg, const Options& options) {
     SceneOptions scene_options;
     scene_options.isa = options.isa;
     const Scene scene(mesh.view(), scene_options);
-    const View view = view_for(mesh.name, scene.bounds());
+    const tools::View view = tools::view_for(mesh.name, scene.bounds());
     const std::size_t n = std::size_t(options.size) * options.size;
-    std::printf("\n## %s (%zu triangles), %dx%d primary rays, ISA %s\n\n", mesh.name.c_str(),
-                mesh.triangle_count(), options.size, options.size,
-                std::string(isa_name(scene.isa())).c_str());
+    std::printf("\n## %s (%zu triangles), %dx%d primary rays, ISA %s\n\ncamera: %s\n\n",
+                mesh.name.c_str(), mesh.triangle_count(), options.size, options.size,
+                std::string(isa_name(scene.isa())).c_str(), tools::describe(view).c_str());
 
     if (KdTree::kStatsEnabled) {
         std::printf("| mode | inner steps / ray | leaves / ray | packet-triangle tests / ray "
