@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <vector>
 
 #include "kdpack/parallel.hpp"
@@ -55,8 +56,12 @@ Image render_step_heat_map(const Scene& scene, const RenderJob& job, StepSummary
 
     Image image(job.width, job.height);
     image.linear = false;
-    for (std::size_t i = 0; i < steps.size(); ++i)
-        image.pixels[i] = heat_color(float(steps[i]) / float(summary.scale));
+    // 32 colour bands: plenty to read the map, and it keeps the PNG of a noisy map small.
+    constexpr float kBands = 32.0f;
+    for (std::size_t i = 0; i < steps.size(); ++i) {
+        const float t = std::min(1.0f, float(steps[i]) / float(summary.scale));
+        image.pixels[i] = heat_color(std::floor(t * kBands) / kBands);
+    }
     return image;
 }
 
