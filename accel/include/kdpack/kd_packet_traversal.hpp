@@ -189,8 +189,9 @@ std::uint32_t trace_memory_packet(const KdTree& tree, kdpack::RayPacket<W>& rays
             remaining &= ~group;
             r.active = from_bitmask<Arch>(group);
             PacketCounters counters;
-            found = found | traverse_kd_packet<AnyHit, Count>(
-                                tree.nodes(), tree.blocks(), tree.clip_bounds(), r, octant, h, counters);
+            found = found | traverse_kd_packet<AnyHit, Count>(tree.nodes(), tree.blocks(),
+                                                              tree.clip_bounds(), r, octant, h,
+                                                              counters);
             if constexpr (Count) {
                 stats->packets += counters.inner_steps + counters.leaves > 0 ? 1 : 0;
                 stats->inner_steps += counters.inner_steps;
