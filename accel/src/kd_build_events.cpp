@@ -114,10 +114,11 @@ class Builder {
             build_serial(std::move(task), split, tree, 0, scratch);
             return tree;
         }
-        auto [below, above] = split_task(std::move(task), split, scratch);
+        // No structured binding: clang 14 (the fuzz build) cannot capture one in a lambda.
+        std::pair<NodeTask, NodeTask> children = split_task(std::move(task), split, scratch);
         KdBuildTree tb, ta;
-        tbb::parallel_invoke([&] { tb = build(std::move(below), true); },
-                             [&] { ta = build(std::move(above), true); });
+        tbb::parallel_invoke([&] { tb = build(std::move(children.first), true); },
+                             [&] { ta = build(std::move(children.second), true); });
         return join(split, std::move(tb), std::move(ta));
     }
 
