@@ -7,20 +7,22 @@
 // beyond the current cell, and such a hit is kept but only ends the traversal once no nearer
 // cell remains: hit.t <= the current cell's tmax and <= the tmin of every cell still on the
 // stack. In the usual front-to-back order the stacked cells all start after the current one
-// ends, so the second condition holds by itself; it matters for a ray lying in a split plane,
-// which visits both children over the same range (see below).
+// ends, so the second condition holds by itself; it matters for the overlap below.
+//
+// Split band (kSplitBand, kd_tree.hpp; docs/kdtree.md, "Robustness"): at a split the ray's
+// range is not cut exactly at t_plane: the near child gets [tmin, t_plane + s] and the far
+// child [t_plane - s, tmax], s = band / |D_axis|, band = kSplitBand * (coordinate scale +
+// max |O|). A ray passing within rounding of a cell's edge or corner thus visits the cell, and
+// a ray lying in (or parallel to and near) a split plane visits both children over its whole
+// range. D_axis = 0 uses the finite 1/D = +-kParallelInverse, so that needs no special case.
+// The packet traversal (kd_packet_traversal.hpp) makes the same decisions.
 #include <cmath>
-#include <limits>
 
 #include "kdpack/kd_tree.hpp"
 #include "kdpack/slab.hpp"
 
 namespace kdpack {
 namespace {
-
-/// Relative distance to a split plane within which a ray parallel to it visits both sides:
-/// 4 ulps, comfortably above the rounding of the triangle test's hit point.
-constexpr float kPlaneSlack = 4.0f * std::numeric_limits<float>::epsilon();
 
 struct StackEntry {
     std::uint32_t node;
@@ -42,6 +44,17 @@ bool KdTree::traverse(const Ray& ray, Hit& hit, KdTraversalStats* stats) const {
     const Vec3 inv_dir{1.0f / ray.direction.x, 1.0f / ray.direction.y, 1.0f / ray.direction.z};
     const Interval range = kdpack::intersect(clip_bounds_, ray, inv_dir);
     if (range.empty()) return false;
+    // Per axis: the split distances' 1/D (finite, see above) and the band in t.
+    const float band =
+        kSplitBand * (coordinate_scale_ +
+                      std::fmax(std::fabs(ray.origin.x),
+                                std::fmax(std::fabs(ray.origin.y), std::fabs(ray.origin.z))));
+    float split_inv[3], slack[3];
+    for (int axis = 0; axis < 3; ++axis) {
+        const float inv = inv_dir[axis];
+        split_inv[axis] = std::fabs(inv) < kInfinity ? inv : std::copysign(kParallelInverse, inv);
+        slack[axis] = band * std::fabs(split_inv[axis]);
+    }
 
     // The depth limit bounds the stack: at most one entry is pushed per level.
     StackEntry stack[kKdMaxDepth + 1];
@@ -60,39 +73,24 @@ bool KdTree::traverse(const Ray& ray, Hit& hit, KdTraversalStats* stats) const {
         if (!node.is_leaf()) {
             if constexpr (Count) ++stats->inner_steps;
             const int axis = node.axis();
-            const float split = node.split(), origin = ray.origin[axis];
-            const float inv = inv_dir[axis];
+            const float inv = split_inv[axis];
+            // Finite inv and finite operands: t_plane is never NaN (no 0 * inf). The ends of
+            // the band are NaN only if both overflow (coordinates beyond ~1e14): then both
+            // children are visited over the whole range (fmax/fmin drop the NaN).
+            const float t_plane = (node.split() - ray.origin[axis]) * inv;
+            const float near_end = t_plane + slack[axis], far_start = t_plane - slack[axis];
             const std::uint32_t below = node.below_child(), above = below + 1;
-            if (!(std::fabs(inv) < kInfinity)) {
-                // Parallel to the plane (D = 0, or so small that 1/D overflows): the ray stays
-                // on its origin's side. In the plane it touches both children, whose
-                // triangles may lie in or end on the plane, so both are visited; and so they
-                // are within a few ulps of it, where the rounding triangle test may report
-                // a vertex or edge lying on the plane (see docs/kdtree.md, "Robustness").
-                const float slack = kPlaneSlack * std::fabs(split);
-                if (origin < split - slack) {
-                    index = below;
-                } else if (origin > split + slack) {
-                    index = above;
-                } else {
-                    push(above, tmin, tmax);
-                    index = below;
-                }
-                continue;
-            }
-            // Finite inv and finite operands: t_plane is never NaN (no 0 * inf).
-            const float t_plane = (split - origin) * inv;
-            const bool below_first = ray.direction[axis] > 0.0f;
+            const bool below_first = inv > 0.0f;
             const std::uint32_t near = below_first ? below : above;
             const std::uint32_t far = below_first ? above : below;
-            if (t_plane > tmax) {
+            if (far_start > tmax) {
                 index = near;
-            } else if (t_plane < tmin) {
+            } else if (near_end < tmin) {
                 index = far;
             } else {
-                push(far, t_plane, tmax);
+                push(far, std::fmax(far_start, tmin), tmax);
                 index = near;
-                tmax = t_plane;
+                tmax = std::fmin(near_end, tmax);
             }
             continue;
         }

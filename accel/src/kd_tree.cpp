@@ -24,13 +24,20 @@ void validate(const KdBuildOptions& o) {
     if (o.threads < 0) fail("KdBuildOptions::threads must be >= 0 (0 = automatic)");
 }
 
+/// The largest coordinate magnitude of `box` (0 for an empty box).
+float magnitude(const Box3& box) {
+    if (box.empty()) return 0.0f;
+    float scale = 0.0f;
+    for (int axis = 0; axis < 3; ++axis)
+        scale = std::max({scale, std::fabs(box.lo[axis]), std::fabs(box.hi[axis])});
+    return scale;
+}
+
 /// `box` grown by 16 ulps of its largest coordinate magnitude on every side: far more than
 /// the rounding of a slab distance, far less than any feature of the scene.
 Box3 padded(const Box3& box) {
     if (box.empty()) return box;
-    float scale = 0.0f;
-    for (int axis = 0; axis < 3; ++axis)
-        scale = std::max({scale, std::fabs(box.lo[axis]), std::fabs(box.hi[axis])});
+    const float scale = magnitude(box);
     const float pad =
         16.0f * std::numeric_limits<float>::epsilon() * scale + std::numeric_limits<float>::min();
     Box3 out = box;
@@ -69,6 +76,7 @@ KdTree KdTree::build(const MeshView& mesh, const KdBuildOptions& options) {
     detail::flatten_kd_tree<kBlockWidth>(built, tris, tree.bounds_, options, tree.nodes_,
                                          tree.blocks_, tree.report_);
     tree.clip_bounds_ = padded(tree.bounds_);
+    tree.coordinate_scale_ = magnitude(tree.clip_bounds_);
     tree.report_.build_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return tree;

@@ -5,17 +5,24 @@
 // Every ray must hit. Escapes are counted for the projection test (brute force over Wald's
 // precomputed triangles), for kdpack::Scene (kd-tree, single rays and streams) and for the
 // watertight test (brute force over the scalar reference); the watertight count must be 0.
-// The Scene's counts are measured and printed, not asserted: the kd-tree currently loses
-// some hits that brute force with its own kernel finds (docs/robustness.md, "Open findings").
+// The kd-tree must lose no hit of its own kernel: every ray for which brute force over the
+// same triangles reports a hit on (within 2 ulps of the coordinates of) its triangle must hit
+// through the Scene too. Hits the projection test reports far off their triangle (slivers,
+// far offsets: thousands of ulps away) lie in cells the ray never crosses, so no spatial
+// index finds them; they are counted ("off") and excluded from that rule.
 #pragma once
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <initializer_list>
+#include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "closed_meshes.hpp"
@@ -32,7 +39,49 @@ struct GateRays {
 
 struct Escapes {
     std::size_t rays = 0, projection = 0, scene = 0, stream = 0, watertight = 0;
+    /// Rays the projection test hits only at points off the hit triangles (see above).
+    std::size_t off = 0;
+    /// Rays with an on-triangle projection hit that the Scene's single-ray / stream query
+    /// misses: hits lost by the kd-tree.
+    std::size_t lost = 0, stream_lost = 0;
 };
+
+/// Euclidean distance, in double, from p to the triangle (a, b, c): Ericson, "Real-Time
+/// Collision Detection" (2005), 5.1.5, closest point by Voronoi regions.
+inline double distance_to_triangle(const std::array<double, 3>& p, Point3 pa, Point3 pb,
+                                   Point3 pc) {
+    using D3 = std::array<double, 3>;
+    const auto widen = [](Point3 q) { return D3{q.x, q.y, q.z}; };
+    const auto sub = [](const D3& x, const D3& y) {
+        return D3{x[0] - y[0], x[1] - y[1], x[2] - y[2]};
+    };
+    const auto dot3 = [](const D3& x, const D3& y) {
+        return x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
+    };
+    const auto along = [](const D3& o, const D3& e, double s) {
+        return D3{o[0] + s * e[0], o[1] + s * e[1], o[2] + s * e[2]};
+    };
+    const D3 a = widen(pa), b = widen(pb), c = widen(pc);
+    const D3 ab = sub(b, a), ac = sub(c, a), ap = sub(p, a);
+    const auto dist = [&](const D3& q) { return std::sqrt(dot3(sub(p, q), sub(p, q))); };
+    const double d1 = dot3(ab, ap), d2 = dot3(ac, ap);
+    if (d1 <= 0 && d2 <= 0) return dist(a);
+    const D3 bp = sub(p, b);
+    const double d3 = dot3(ab, bp), d4 = dot3(ac, bp);
+    if (d3 >= 0 && d4 <= d3) return dist(b);
+    const double vc = d1 * d4 - d3 * d2;
+    if (vc <= 0 && d1 >= 0 && d3 <= 0) return dist(along(a, ab, d1 / (d1 - d3)));
+    const D3 cp = sub(p, c);
+    const double d5 = dot3(ab, cp), d6 = dot3(ac, cp);
+    if (d6 >= 0 && d5 <= d6) return dist(c);
+    const double vb = d5 * d2 - d1 * d6;
+    if (vb <= 0 && d2 >= 0 && d6 <= 0) return dist(along(a, ac, d2 / (d2 - d6)));
+    const double va = d3 * d6 - d5 * d4;
+    if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0)
+        return dist(along(b, sub(c, b), (d4 - d3) / ((d4 - d3) + (d5 - d6))));
+    const double denom = 1.0 / (va + vb + vc);
+    return dist(along(along(a, ab, vb * denom), ac, vc * denom));
+}
 
 inline Vec3 random_direction(std::mt19937& rng) {
     std::normal_distribution<float> n(0.0f, 1.0f);
@@ -78,18 +127,41 @@ inline Escapes count_escapes(const ClosedMesh& mesh, const std::vector<Ray>& ray
     std::vector<Hit> stream(rays.size());
     scene.intersect(rays, std::span<Hit>(stream));
 
+    // "On its triangle": within 2 ulps of the magnitude of the coordinates involved (the
+    // traversal band is 4, kd_tree.hpp).
+    float scale = 0.0f;
+    for (float x : mesh.positions)
+        scale = std::max(scale, std::fabs(x));
     Escapes e;
     e.rays = rays.size();
     for (std::size_t r = 0; r < rays.size(); ++r) {
         const Ray& ray = rays[r];
+        const double tolerance =
+            2.0 * std::numeric_limits<float>::epsilon() *
+            (double{scale} +
+             std::max({std::fabs(ray.origin.x), std::fabs(ray.origin.y), std::fabs(ray.origin.z)}));
         Hit brute;
-        for (const PrecomputedTriangle& t : projected)
-            intersect(t, ray, brute);
+        bool on_triangle = false;
+        for (const PrecomputedTriangle& t : projected) {
+            Hit h;
+            if (!intersect(t, ray, h)) continue;
+            if (h.t < brute.t) brute = h;
+            const std::array<double, 3> at{ray.origin.x + double{h.t} * ray.direction.x,
+                                           ray.origin.y + double{h.t} * ray.direction.y,
+                                           ray.origin.z + double{h.t} * ray.direction.z};
+            on_triangle = on_triangle ||
+                          distance_to_triangle(at, view.corner(t.prim, 0), view.corner(t.prim, 1),
+                                               view.corner(t.prim, 2)) <= tolerance;
+        }
         e.projection += brute.valid() ? 0 : 1;
+        e.off += brute.valid() && !on_triangle ? 1 : 0;
         Ray traced = ray;
         Hit hit;
-        e.scene += scene.intersect(traced, hit) ? 0 : 1;
+        const bool scene_hit = scene.intersect(traced, hit);
+        e.scene += scene_hit ? 0 : 1;
         e.stream += stream[r].valid() ? 0 : 1;
+        e.lost += on_triangle && !scene_hit ? 1 : 0;
+        e.stream_lost += on_triangle && !stream[r].valid() ? 1 : 0;
         const WatertightRay w = prepare_watertight(ray);
         Hit wt;
         bool found = false;
@@ -134,11 +206,15 @@ void run_gates(const ClosedMesh& mesh, Inside inside, std::size_t random, std::s
                 }
             }
             const Escapes e = count_escapes(moved, traced);
-            std::printf("gate %d %-18s offset %-7g rays %6zu  escapes: projection %5zu  scene "
-                        "%5zu  stream %5zu  watertight %zu\n",
-                        gate, mesh.name.c_str(), offset, e.rays, e.projection, e.scene, e.stream,
-                        e.watertight);
-            EXPECT_EQ(e.watertight, 0u) << mesh.name << " gate " << gate << " offset " << offset;
+            std::printf("gate %d %-18s offset %-7g rays %6zu  escapes: projection %5zu (off %zu)  "
+                        "scene %5zu  stream %5zu  watertight %zu\n",
+                        gate, mesh.name.c_str(), offset, e.rays, e.projection, e.off, e.scene,
+                        e.stream, e.watertight);
+            const std::string where =
+                mesh.name + " gate " + std::to_string(gate) + " offset " + std::to_string(offset);
+            EXPECT_EQ(e.watertight, 0u) << where;
+            EXPECT_EQ(e.lost, 0u) << where << ": hits lost by the kd-tree (single rays)";
+            EXPECT_EQ(e.stream_lost, 0u) << where << ": hits lost by the kd-tree (streams)";
         }
     }
 }

@@ -18,6 +18,11 @@
 // active mask; the packet stops when none is left. Popped cells re-derive their active lanes
 // as tnear <= min(tfar, closest hit).
 //
+// Split band: each lane's range is cut at d with the same overlap as in the single-ray
+// traversal (kd_traverse.cpp; kSplitBand, kd_tree.hpp): near [tnear, d + s], far
+// [d - s, tfar], with the same finite 1/D for D = 0, so a lane visits the cells the
+// single-ray traversal visits for its ray.
+//
 // Include only from a translation unit compiled with the arch's flags (accel/src/isa/).
 #pragma once
 
@@ -55,11 +60,12 @@ struct PacketCounters {
 /// direction sign bits equal to bits 0, 1, 2 of `octant` (x, y, z). Closest hit (AnyHit =
 /// false): hits are updated where a closer hit is found and those lanes returned. AnyHit:
 /// returns the occluded lanes (hits.t bounds the distance: pass HitPacket::none()).
-/// Count = true adds the work to `counters`.
+/// `scale` is KdTree::coordinate_scale(). Count = true adds the work to `counters`.
 template <bool AnyHit, bool Count, class Arch>
 Mask<Arch> traverse_kd_packet(std::span<const KdNode> nodes, std::span<const KdTree::Block> blocks,
-                              const Box3& bounds, const RayPacket<Arch>& rays, std::uint32_t octant,
-                              HitPacket<Arch>& hits, PacketCounters& counters) {
+                              const Box3& bounds, float scale, const RayPacket<Arch>& rays,
+                              std::uint32_t octant, HitPacket<Arch>& hits,
+                              PacketCounters& counters) {
     using F = Floats<Arch>;
     const F inf(kInfinity);
     F tnear, tfar;
@@ -67,6 +73,19 @@ Mask<Arch> traverse_kd_packet(std::span<const KdNode> nodes, std::span<const KdT
     Mask<Arch> alive = intersect_box(rays, rays.active, bounds, tnear, tfar);
     Mask<Arch> found(false);
     if (xsimd::none(alive)) return found;
+    // Per axis: the split distances' finite 1/D and the band in t (as kd_traverse.cpp).
+    const F band =
+        F(kSplitBand) *
+        (F(scale) + xsimd::max(xsimd::abs(rays.org[0]),
+                               xsimd::max(xsimd::abs(rays.org[1]), xsimd::abs(rays.org[2]))));
+    F split_inv[3], slack[3];
+    for (int a = 0; a < 3; ++a) {
+        const F inv = rays.inv_dir[a];
+        split_inv[a] =
+            xsimd::select(xsimd::abs(inv) < inf, inv,
+                          xsimd::select(inv > F(0.0f), F(kParallelInverse), F(-kParallelInverse)));
+        slack[a] = band * xsimd::abs(split_inv[a]);
+    }
 
     struct Entry {
         F tnear, tfar, floor;
@@ -89,17 +108,17 @@ Mask<Arch> traverse_kd_packet(std::span<const KdNode> nodes, std::span<const KdT
         if (!node.is_leaf()) {
             count_visit(counters.inner_steps);
             const int axis = node.axis();
-            // D = 0 gives d = +-inf (one side) or NaN (origin in the plane: both sides).
-            const F d = (F(node.split()) - rays.org[axis]) * rays.inv_dir[axis];
+            const F d = (F(node.split()) - rays.org[axis]) * split_inv[axis];
+            const F near_end = d + slack[axis], far_start = d - slack[axis];
             const bool below_first = ((octant >> axis) & 1u) == 0;
             const std::uint32_t near = below_first ? node.below_child() : node.below_child() + 1;
             const std::uint32_t far = below_first ? node.below_child() + 1 : node.below_child();
-            const bool to_near = xsimd::any(and_not(active, d < tnear));
-            const bool to_far = xsimd::any(and_not(active, d > tfar));
+            const bool to_near = xsimd::any(and_not(active, near_end < tnear));
+            const bool to_far = xsimd::any(and_not(active, far_start > tfar));
             if (to_near && to_far) {
-                // A NaN d keeps the whole range on both sides.
-                const F far_tnear = xsimd::select(d > tnear, d, tnear);
-                const F near_tfar = xsimd::select(d < tfar, d, tfar);
+                // A NaN end (both d and the band overflow) keeps the whole range on both sides.
+                const F far_tnear = xsimd::select(far_start > tnear, far_start, tnear);
+                const F near_tfar = xsimd::select(near_end < tfar, near_end, tfar);
                 const Mask<Arch> far_lanes = active & (far_tnear <= tfar);
                 const F start = xsimd::select(far_lanes, far_tnear, inf);
                 const F floor = top > 0 ? std_min(start, stack[top - 1].floor) : start;
@@ -189,9 +208,9 @@ std::uint32_t trace_memory_packet(const KdTree& tree, kdpack::RayPacket<W>& rays
             remaining &= ~group;
             r.active = from_bitmask<Arch>(group);
             PacketCounters counters;
-            found = found | traverse_kd_packet<AnyHit, Count>(tree.nodes(), tree.blocks(),
-                                                              tree.clip_bounds(), r, octant, h,
-                                                              counters);
+            found = found | traverse_kd_packet<AnyHit, Count>(
+                                tree.nodes(), tree.blocks(), tree.clip_bounds(),
+                                tree.coordinate_scale(), r, octant, h, counters);
             if constexpr (Count) {
                 stats->packets += counters.inner_steps + counters.leaves > 0 ? 1 : 0;
                 stats->inner_steps += counters.inner_steps;

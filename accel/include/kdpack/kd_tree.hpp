@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <span>
 
 #include "kdpack/box.hpp"
@@ -29,6 +30,22 @@ struct KdTraversalStats {
     std::uint64_t leaves = 0;         ///< leaves visited (empty ones included)
     std::uint64_t triangle_tests = 0; ///< ray-triangle tests of real (non-padding) lanes
 };
+
+/// Half-width of the band around a split plane in which the traversals visit both children,
+/// relative to the coordinates involved. For a ray with origin O both children's parametric
+/// ranges are widened by kSplitBand * (KdTree::coordinate_scale() + max_a |O_a|) / |D_axis|
+/// (docs/kdtree.md, "Robustness"). Without it a ray that passes within rounding of a cell's
+/// edge or corner (rays aimed at vertices, scenes far from the origin) skips the cell, and
+/// with it the hits there that the triangle test reports: the plane distance rounds by about
+/// 1.5 ulps of t, the triangle test reports hits up to about an ulp of the coordinates outside
+/// its triangle. The watertightness gates lose no such hit from 1 ulp on; 4 leaves a margin.
+inline constexpr float kSplitBand = 4.0f * std::numeric_limits<float>::epsilon();
+
+/// The traversals' 1/D for a direction component D = +-0 (where 1/D = +-inf): a finite value
+/// of the same sign, so that the band test needs no special case for a ray parallel to a
+/// plane (inf * 0 would be NaN). (split - O) * kParallelInverse is then beyond any finite
+/// window unless O lies in the plane's band, where both children are visited.
+inline constexpr float kParallelInverse = 0x1p100f;
 
 /// A built kd-tree. Immutable after build; all queries are const and thread-safe.
 class KdTree {
@@ -79,6 +96,11 @@ class KdTree {
     Box3 clip_bounds() const {
         return clip_bounds_;
     }
+    /// The largest coordinate magnitude of clip_bounds() (0 for an empty tree): the scale of
+    /// the split band (kSplitBand).
+    float coordinate_scale() const {
+        return coordinate_scale_;
+    }
     /// The flattened nodes; node 0 is the root. Empty for a default-constructed tree.
     std::span<const KdNode> nodes() const {
         return nodes_;
@@ -96,6 +118,7 @@ class KdTree {
     TriangleBlockVector<kBlockWidth> blocks_;
     Box3 bounds_;
     Box3 clip_bounds_;
+    float coordinate_scale_ = 0.0f;
     KdBuildReport report_;
 };
 
