@@ -16,6 +16,7 @@ option(KDPACK_BUILD_EXAMPLES "Build the examples" ${PROJECT_IS_TOP_LEVEL})
 option(KDPACK_WITH_EMBREE "Build the Embree comparison (tests, benchmarks, examples)" ON)
 option(KDPACK_WITH_TOOLS "Build the scene loaders and tool support (assimp, zlib)" ON)
 option(KDPACK_STATS "Compile traversal statistics counters into the library" OFF)
+option(KDPACK_BUILD_FUZZERS "Build the libFuzzer targets in tests/fuzz (clang only; make fuzz)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 
@@ -35,7 +36,8 @@ add_subdirectory(accel)
 
 # Scene loaders, procedural scenes, cameras and the Embree adapter: shared by tests,
 # benchmarks and examples, never by the core library.
-if(KDPACK_WITH_TOOLS AND (KDPACK_BUILD_TESTS OR KDPACK_BUILD_BENCHMARKS OR KDPACK_BUILD_EXAMPLES)
+if(KDPACK_WITH_TOOLS AND (KDPACK_BUILD_TESTS OR KDPACK_BUILD_BENCHMARKS OR KDPACK_BUILD_EXAMPLES
+                          OR KDPACK_BUILD_FUZZERS)
    AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/support/CMakeLists.txt)
   add_subdirectory(benchmarks/support)
 endif()
@@ -43,6 +45,9 @@ endif()
 if(KDPACK_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(KDPACK_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
 if(KDPACK_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

@@ -2,6 +2,10 @@
 # Installs the Debian 12 packages kdpack's build, tests, benchmarks and tools need, skipping
 # what is already there. Safe to run repeatedly; needs root (or sudo) only when something is
 # missing.
+#   install-deps.sh            the core list below (make test, make bench, make sanitize)
+#   install-deps.sh fuzz lint  also the optional groups: fuzz = clang + libFuzzer runtime
+#                              (make fuzz), lint = clang-tidy (make lint). They stay out of
+#                              the core list: a plain build never needs them.
 set -euo pipefail
 
 packages=(
@@ -13,6 +17,13 @@ packages=(
   libstb-dev libcxxopts-dev          # PNG output, command-line flags (tools)
   python3 python3-matplotlib         # benchmark plots
 )
+for group in "$@"; do
+  case "$group" in
+    fuzz) packages+=(clang-14 libclang-rt-14-dev) ;; # libFuzzer + ASan/UBSan runtimes for clang
+    lint) packages+=(clang-tidy-14) ;;               # clang-tidy-14 and run-clang-tidy-14
+    *) echo "install-deps: unknown group '$group' (known: fuzz lint)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${packages[@]}"; do
