@@ -3,6 +3,7 @@ add_library(kdpack_accel STATIC
   src/kd_build_events.cpp
   src/kd_clip.cpp
   src/kd_flatten.cpp
+  src/kd_memory.cpp
   src/kd_traverse.cpp
   src/kd_tree.cpp
   src/scene.cpp

@@ -42,6 +42,11 @@ struct KdBuildInput {
     std::span<const std::uint32_t> mesh_tri;
 };
 
+/// Throws kdpack::Error (out_of_memory) when the predicted peak of a build of `triangles`
+/// triangles exceeds options.max_memory_bytes, or the machine's memory when that is 0
+/// (kd_memory.cpp).
+void require_build_memory(std::size_t triangles, const KdBuildOptions& options);
+
 /// Depth limit for `triangle_count` triangles under `options` (see KdBuildOptions::max_depth).
 int kd_depth_limit(std::size_t triangle_count, const KdBuildOptions& options);
 

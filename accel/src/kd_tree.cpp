@@ -53,6 +53,7 @@ Box3 padded(const Box3& box) {
 KdTree KdTree::build(const MeshView& mesh, const KdBuildOptions& options) {
     const auto start = std::chrono::steady_clock::now();
     validate(options);
+    detail::require_build_memory(mesh.triangle_count(), options);
     KdTree tree;
     const std::vector<PrecomputedTriangle> tris = precompute_mesh(mesh, &tree.report_.triangles);
     // Event codes keep a 30-bit local triangle index.

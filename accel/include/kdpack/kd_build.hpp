@@ -34,7 +34,20 @@ struct KdBuildOptions {
     /// Worker threads: 0 = all the TBB scheduler offers, 1 = the serial path (no TBB tasks),
     /// n = at most n. The tree is bit-identical for every value.
     int threads = 0;
+    /// Memory the build may use, in bytes. A build whose predicted peak
+    /// (kd_build_peak_bytes_estimate) is larger throws kdpack::Error (out_of_memory) before it
+    /// allocates anything. 0 = kd_machine_memory_bytes().
+    std::size_t max_memory_bytes = 0;
 };
+
+/// Predicted peak of the memory KdTree::build allocates for a mesh of `triangles` triangles
+/// (the caller's mesh not included): a measured number of bytes per triangle, the largest of
+/// the scenes in docs/robustness.md ("Scale"), so that a typical scene stays below it.
+std::size_t kd_build_peak_bytes_estimate(std::size_t triangles);
+
+/// What the machine can give one build: physical memory, lowered by the RLIMIT_AS and
+/// RLIMIT_DATA soft limits and a cgroup v2 memory.max where they are set.
+std::size_t kd_machine_memory_bytes();
 
 /// What a build did and what the tree looks like. Depths count edges from the root (a tree
 /// that is a single leaf has depth 0).

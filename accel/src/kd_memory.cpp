@@ -1,0 +1,82 @@
+// The build's memory check: a build that would exceed the memory the machine (or
+// KdBuildOptions::max_memory_bytes) gives is a kdpack::Error before it allocates, instead of
+// an OOM kill halfway through (docs/robustness.md, "Scale").
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <string>
+
+#include "kd_build_tree.hpp"
+#include "kdpack/error.hpp"
+
+namespace kdpack {
+namespace {
+
+/// Peak bytes per input triangle of KdTree::build, measured with getrusage (maximum resident
+/// set minus the mesh) on the scenes of docs/robustness.md, "Scale", and rounded up: the
+/// precomputed triangles, the root's event lists, the pointer-free build tree and the flat
+/// nodes and blocks that coexist while it is flattened.
+constexpr std::size_t kPeakBytesPerTriangle = 1536;
+
+std::size_t soft_limit(int resource) {
+    rlimit limit{};
+    if (getrlimit(resource, &limit) != 0 || limit.rlim_cur == RLIM_INFINITY)
+        return std::numeric_limits<std::size_t>::max();
+    return static_cast<std::size_t>(limit.rlim_cur);
+}
+
+/// cgroup v2 memory.max of this process's group ("max" or absent: no limit).
+std::size_t cgroup_limit() {
+    std::ifstream file("/sys/fs/cgroup/memory.max");
+    std::string value;
+    if (!(file >> value) || value == "max") return std::numeric_limits<std::size_t>::max();
+    try {
+        return static_cast<std::size_t>(std::stoull(value));
+    } catch (const std::exception&) {
+        return std::numeric_limits<std::size_t>::max();
+    }
+}
+
+std::string megabytes(std::size_t bytes) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.1f MB", static_cast<double>(bytes) / 1e6);
+    return text;
+}
+
+} // namespace
+
+std::size_t kd_build_peak_bytes_estimate(std::size_t triangles) {
+    if (triangles > std::numeric_limits<std::size_t>::max() / kPeakBytesPerTriangle)
+        return std::numeric_limits<std::size_t>::max();
+    return triangles * kPeakBytesPerTriangle;
+}
+
+std::size_t kd_machine_memory_bytes() {
+    const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+    const std::size_t physical =
+        pages > 0 && page > 0 ? static_cast<std::size_t>(pages) * static_cast<std::size_t>(page)
+                              : std::numeric_limits<std::size_t>::max();
+    return std::min({physical, soft_limit(RLIMIT_AS), soft_limit(RLIMIT_DATA), cgroup_limit()});
+}
+
+namespace detail {
+
+void require_build_memory(std::size_t triangles, const KdBuildOptions& options) {
+    const std::size_t limit =
+        options.max_memory_bytes != 0 ? options.max_memory_bytes : kd_machine_memory_bytes();
+    const std::size_t estimate = kd_build_peak_bytes_estimate(triangles);
+    if (estimate <= limit) return;
+    throw Error(ErrorCode::out_of_memory,
+                "kd-tree build of " + std::to_string(triangles) + " triangles needs about " +
+                    megabytes(estimate) + ", more than the " + megabytes(limit) + " " +
+                    (options.max_memory_bytes != 0
+                         ? "of KdBuildOptions::max_memory_bytes"
+                         : "this machine gives (physical memory and resource limits)"));
+}
+
+} // namespace detail
+} // namespace kdpack
