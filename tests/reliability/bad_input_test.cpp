@@ -195,6 +195,26 @@ TEST(BadMesh, AMillionTrianglesAtOnePointBuildAndMiss) {
     EXPECT_TRUE(near[0].hit);
 }
 
+TEST(BadMesh, AMillionCopiesOfOneTriangleBuildOneLeafAndHitAtTheRightDistance) {
+    // 10^6 coincident real triangles: no split can separate them, so the SAH makes one leaf;
+    // every ray must still get exactly the plane's distance (any copy may be the hit).
+    Soup s;
+    s.positions = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    for (int copy = 0; copy < 1'000'000; ++copy)
+        s.indices.insert(s.indices.end(), {0u, 1u, 2u});
+    const Scene scene(s.view());
+    EXPECT_EQ(scene.report().triangles.kept, 1'000'000u);
+    EXPECT_EQ(scene.report().leaves, 1u);
+    expect_all_hit(scene,
+                   {Ray::half_line({0.25f, 0.25f, 2}, {0, 0, -1}),
+                    Ray::half_line({0.1f, 0.7f, -2}, {0, 0, 1})},
+                   2.0f, 1e-6f, "million copies");
+    expect_all_miss(scene,
+                    {Ray::half_line({0.75f, 0.75f, 1}, {0, 0, -1}),
+                     Ray::half_line({0.25f, 0.25f, 1}, {1, 0, 0})},
+                    "million copies, beside and parallel");
+}
+
 TEST(BadMesh, DenormalCoordinatesNeverGiveANaNHit) {
     // Triangles of denormal size have edge terms that overflow float: rejected as zero area.
     // Denormal offsets on a unit triangle are harmless.

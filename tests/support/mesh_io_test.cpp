@@ -4,8 +4,11 @@
 
 #include <cstdlib>
 #include <functional>
+#include <limits>
+#include <utility>
 
 #include "kdpack/error.hpp"
+#include "kdpack/scene.hpp"
 #include "kdpack_tools/mesh_io.hpp"
 #include "kdpack_tools/random.hpp"
 #include "test_files.hpp"
@@ -305,6 +308,49 @@ TEST_F(MeshIo, StructurallyMalformedFilesAreErrors) {
         glb = test::cube_glb();
         std::memcpy(glb.data() + 8, &length, 4); // total length
         expect_io_error(write("m.glb", glb), "glb total length " + std::to_string(length));
+    }
+}
+
+/// A NaN or Inf coordinate in a file is data, not a parse error: the loader keeps it and the
+/// Scene skips and counts the triangles that use it (docs/robustness.md). Vertex 7 of the
+/// cube is corner of 5 of its 12 fan-split triangles.
+TEST_F(MeshIo, NonFiniteCoordinatesLoadAndTheSceneSkipsTheirTriangles) {
+    auto with_text = [](Bytes bytes, const std::string& from, const std::string& to) {
+        std::string s = test::text(bytes);
+        const auto at = s.rfind(from);
+        EXPECT_NE(at, std::string::npos) << from;
+        return test::bytes_of(s.replace(at, from.size(), to));
+    };
+    const std::string last_vertex = "0.000000 1.000000 1.000000";
+    std::vector<std::pair<std::string, Bytes>> files;
+    for (const std::string bad : {"nan", "inf", "-inf"}) {
+        const std::string vertex = "0.000000 " + bad + " 1.000000";
+        files.emplace_back("bad.ply", with_text(test::cube_ply_ascii(), last_vertex, vertex));
+        files.emplace_back("bad.off", with_text(test::cube_off(), last_vertex, vertex));
+        files.emplace_back("bad.obj",
+                           with_text(test::cube_obj(), "v " + last_vertex, "v " + vertex));
+    }
+    for (const float bad :
+         {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()}) {
+        Bytes ply = test::cube_ply_binary();
+        const std::size_t faces = 6 * (1 + 4 * 4);
+        std::memcpy(ply.data() + ply.size() - faces - 8, &bad, 4); // vertex 7, y
+        files.emplace_back("bad_bin.ply", ply);
+        Bytes glb = test::cube_glb();
+        const std::size_t bin = glb.size() - test::gltf_buffer().size();
+        std::memcpy(glb.data() + bin + 7 * 12 + 4, &bad, 4); // vertex 7, y
+        files.emplace_back("bad.glb", glb);
+    }
+    for (const auto& [name, bytes] : files) {
+        const Mesh mesh = load_mesh(write(name, bytes));
+        const std::size_t instances = mesh.triangle_count() / 12;
+        ASSERT_EQ(mesh.triangle_count(), 12 * instances) << name;
+        const Scene scene(mesh.view());
+        EXPECT_EQ(scene.report().triangles.non_finite, 5 * instances) << name;
+        EXPECT_EQ(scene.report().triangles.kept, 7 * instances) << name;
+        SceneOptions strict;
+        strict.strict = true;
+        EXPECT_THROW(Scene(mesh.view(), strict), Error) << name;
     }
 }
 
