@@ -64,12 +64,32 @@ struct NodeTask {
     int depth = 0;
 };
 
-/// Buffers reused from node to node by one serial build, so that a split allocates only the
-/// children's own lists.
+/// Buffers reused from node to node by one serial build. `spare` holds the emptied tasks of
+/// finished nodes: a child takes one instead of allocating its five lists, so that after the
+/// first descent a build allocates (and the kernel zero-fills fresh pages) almost never.
+/// Reuse only changes capacities, never contents, so the tree does not depend on it.
 struct Scratch {
     std::vector<std::uint8_t> side;
     std::vector<std::uint32_t> remap;
     EventLists fresh[2];
+    std::vector<NodeTask> spare;
+
+    NodeTask take() {
+        if (spare.empty()) return {};
+        NodeTask task = std::move(spare.back());
+        spare.pop_back();
+        return task;
+    }
+    void recycle(NodeTask&& task) {
+        // A depth-first build has at most two live tasks per level; more spares would only
+        // hold memory.
+        if (spare.size() >= 2 * kKdMaxDepth) return;
+        task.tris.clear();
+        task.flat.clear();
+        for (std::vector<Event>& list : task.events)
+            list.clear();
+        spare.push_back(std::move(task));
+    }
 };
 
 std::uint8_t flat_axes(const Box3& box) {
@@ -186,7 +206,8 @@ class Builder {
 
     enum Side : std::uint8_t { kBelowOnly = 0, kAboveOnly = 1, kBoth = 2 };
 
-    /// Splits the task's triangles and events into the two children's (steps 2 and 3).
+    /// Splits the task's triangles and events into the two children's (steps 2 and 3) and
+    /// returns the emptied task to the scratch pool.
     std::pair<NodeTask, NodeTask> split_task(NodeTask task, const Split& split,
                                              Scratch& scratch) const {
         const std::size_t n = task.tris.size();
@@ -203,7 +224,7 @@ class Builder {
             }
         }
 
-        std::array<NodeTask, 2> child;
+        std::array<NodeTask, 2> child = {scratch.take(), scratch.take()};
         std::size_t one_sided[3] = {0, 0, 0};
         for (std::uint8_t s : side)
             ++one_sided[s];
@@ -254,25 +275,34 @@ class Builder {
         }
 
         // Per axis: the kept events (renumbered, still sorted) at the front of the child's
-        // exact-size list, then the sorted fresh events merged in from the back.
+        // exact-size list, then the sorted fresh events merged in from the back. The copy is
+        // branch-free: every event is written to both lists and only the side it belongs to
+        // advances (off the split axis the sides alternate at random and a branch on them
+        // mispredicts about half the time); one slot of slack takes the last write.
         for (int k = 0; k < 3; ++k) {
+            Event* out[2];
             std::size_t fill[2] = {0, 0};
-            for (int s = 0; s < 2; ++s)
-                child[s].events[k].resize(kept[s][k] + scratch.fresh[s][k].size());
+            for (int s = 0; s < 2; ++s) {
+                child[s].events[k].resize(kept[s][k] + scratch.fresh[s][k].size() + 1);
+                out[s] = child[s].events[k].data();
+            }
             for (const Event& e : task.events[k]) {
                 const std::uint32_t t = e.tri();
-                if (side[t] == kBoth) continue;
-                child[side[t]].events[k][fill[side[t]]++] = {e.pos, (e.code & ~Event::kTriMask) |
-                                                                        remap[t]};
+                const Event renumbered{e.pos, (e.code & ~Event::kTriMask) | remap[t]};
+                out[0][fill[0]] = renumbered;
+                out[1][fill[1]] = renumbered;
+                fill[0] += side[t] == kBelowOnly;
+                fill[1] += side[t] == kAboveOnly;
             }
-            std::vector<Event>().swap(task.events[k]); // release the parent's list early
             for (int s = 0; s < 2; ++s) {
+                child[s].events[k].pop_back();
                 std::vector<Event>& fresh = scratch.fresh[s][k];
                 std::sort(fresh.begin(), fresh.end());
                 merge_from_back(child[s].events[k], kept[s][k], fresh);
                 fresh.clear();
             }
         }
+        scratch.recycle(std::move(task));
         return {std::move(child[0]), std::move(child[1])};
     }
 
@@ -297,6 +327,7 @@ class Builder {
             leaf.first = static_cast<std::uint32_t>(tree.prims.size());
             leaf.count = static_cast<std::uint32_t>(task.tris.size());
             tree.prims.insert(tree.prims.end(), task.tris.begin(), task.tris.end());
+            scratch.recycle(std::move(task));
             return;
         }
         auto [below, above] = split_task(std::move(task), split, scratch);
