@@ -13,6 +13,7 @@
 #include <exception>
 #include <string>
 #include <string_view>
+#include <sys/resource.h>
 #include <vector>
 
 #include "kdpack/kd_tree.hpp"
@@ -228,7 +229,20 @@ void run_scaling(const Options& o) {
         std::printf("| %zu | %.3f | %.3f | %.1f | %.2f | %zu |\n", n, r.build_seconds, cpu,
                     cpu / nlogn * 1e9, r.references_per_triangle, r.nodes);
         std::fflush(stdout);
+        if (o.scaling_only_max && o.rays > 0) { // --soup N --rays M: also trace it
+            const std::vector<Ray> rays = make_rays(tree.bounds(), o.rays);
+            std::printf("\n");
+            print_header(true);
+            print_row(mesh.name, tree, cpu, &rays);
+        }
     }
+}
+
+/// Peak memory of the whole run (meshes, rays and trees included): docs/robustness.md.
+void print_peak_rss() {
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    std::printf("\npeak RSS: %.1f MiB\n", static_cast<double>(usage.ru_maxrss) / 1024.0);
 }
 
 } // namespace
@@ -241,7 +255,10 @@ int main(int argc, char** argv) {
                     o.build.traversal_cost, o.build.intersection_cost, o.build.empty_bonus,
                     o.build.max_depth, o.build.threads);
         if (o.scaling_max > 0) run_scaling(o);
-        if (o.meshes.empty()) return 0;
+        if (o.meshes.empty()) {
+            print_peak_rss();
+            return 0;
+        }
         print_header(o.rays > 0);
         for (const std::string& path : o.meshes) {
             const tools::Mesh mesh = tools::load_mesh(path);
@@ -256,5 +273,6 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "kdpack-build-stats: %s\n", e.what());
         return 1;
     }
+    print_peak_rss();
     return 0;
 }
