@@ -16,11 +16,13 @@
 namespace kdpack {
 namespace {
 
-/// Peak bytes per input triangle of KdTree::build, measured with getrusage (maximum resident
-/// set minus the mesh) on the scenes of docs/robustness.md, "Scale", and rounded up: the
-/// precomputed triangles, the root's event lists, the pointer-free build tree and the flat
-/// nodes and blocks that coexist while it is flattened.
-constexpr std::size_t kPeakBytesPerTriangle = 1536;
+/// Peak bytes per input triangle of KdTree::build: the precomputed triangles, the root's
+/// event lists, the pointer-free build tree and the flat nodes and blocks that coexist while
+/// it is flattened. Measured as the maximum resident set of kdpack-build-stats over the
+/// triangle count (docs/robustness.md, "Scale"): 362 for the dragon (1.83 references per
+/// triangle), 952 for a 10^7-triangle random soup (3.62); rounded up from the larger, so
+/// that a build is refused only when it would very likely not fit.
+constexpr std::size_t kPeakBytesPerTriangle = 1024;
 
 std::size_t soft_limit(int resource) {
     rlimit limit{};

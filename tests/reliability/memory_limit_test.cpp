@@ -36,14 +36,13 @@ TEST(MemoryLimit, EstimateGrowsWithTheMeshAndCoversTheRetainedTree) {
     EXPECT_LT(kd_build_peak_bytes_estimate(1000), kd_build_peak_bytes_estimate(2000));
     EXPECT_EQ(kd_build_peak_bytes_estimate(std::size_t{1} << 62), SIZE_MAX); // saturates
     // The tree a build keeps is only part of its peak, so the estimate must exceed it, on
-    // scenes like the measured ones: a heightfield, a closed sphere, and a soup whose
-    // triangles are as large as their mean spacing (overlap, and so references per
-    // triangle, as in docs/robustness.md, "Scale").
+    // scenes like the measured ones (docs/robustness.md, "Scale"): a heightfield, a closed
+    // sphere, and the soup of kdpack-build-stats --soup (corners within the mean spacing of
+    // the centre on each axis).
     const std::size_t n = 20000;
-    const float spacing = std::cbrt(1.0f / static_cast<float>(n));
-    for (const tools::Mesh& mesh :
-         {tools::make_terrain(100), tools::make_icosphere(5),
-          tools::make_random_soup(n, 7, {{0, 0, 0}, {1, 1, 1}}, spacing)}) {
+    const float reach = std::cbrt(1.0f / static_cast<float>(n)) / std::sqrt(3.0f);
+    for (const tools::Mesh& mesh : {tools::make_terrain(100), tools::make_icosphere(5),
+                                    tools::make_random_soup(n, 7, {{0, 0, 0}, {1, 1, 1}}, reach)}) {
         const KdTree tree = KdTree::build(mesh.view());
         EXPECT_GT(kd_build_peak_bytes_estimate(mesh.triangle_count()), tree.report().bytes)
             << mesh.name << ": " << tree.report().bytes_per_triangle << " bytes per triangle";

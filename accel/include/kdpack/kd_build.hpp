@@ -36,13 +36,14 @@ struct KdBuildOptions {
     int threads = 0;
     /// Memory the build may use, in bytes. A build whose predicted peak
     /// (kd_build_peak_bytes_estimate) is larger throws kdpack::Error (out_of_memory) before it
-    /// allocates anything. 0 = kd_machine_memory_bytes().
+    /// allocates anything. 0 = kd_machine_memory_bytes(); SIZE_MAX turns the check off.
     std::size_t max_memory_bytes = 0;
 };
 
 /// Predicted peak of the memory KdTree::build allocates for a mesh of `triangles` triangles
 /// (the caller's mesh not included): a measured number of bytes per triangle, the largest of
-/// the scenes in docs/robustness.md ("Scale"), so that a typical scene stays below it.
+/// the scenes in docs/robustness.md ("Scale"), so that a typical scene stays below it. Scenes
+/// with many more references per triangle (heavy overlap, high-valence fans) can need more.
 std::size_t kd_build_peak_bytes_estimate(std::size_t triangles);
 
 /// What the machine can give one build: physical memory, lowered by the RLIMIT_AS and
