@@ -51,10 +51,10 @@ struct alignas(4 * W) IntervalPacket {
     float enter[W], exit[W];
 };
 
-static_assert(sizeof(RayPacket<8>) == 12 * 8 * 4 && alignof(RayPacket<8>) == 32);
-static_assert(sizeof(HitPacket<8>) == 8 * 8 * 4 && alignof(HitPacket<8>) == 32);
-static_assert(sizeof(RayPacket<16>) == 12 * 16 * 4 && alignof(RayPacket<16>) == 64);
-static_assert(sizeof(RayPacket<4>) == 12 * 4 * 4 && alignof(RayPacket<4>) == 16);
+static_assert(sizeof(RayPacket<8>) == sizeof(float) * 12 * 8 && alignof(RayPacket<8>) == 32);
+static_assert(sizeof(HitPacket<8>) == sizeof(float) * 8 * 8 && alignof(HitPacket<8>) == 32);
+static_assert(sizeof(RayPacket<16>) == sizeof(float) * 12 * 16 && alignof(RayPacket<16>) == 64);
+static_assert(sizeof(RayPacket<4>) == sizeof(float) * 12 * 4 && alignof(RayPacket<4>) == 16);
 
 /// Lane `i` as a Ray (window [tnear, tfar]).
 template <int W>
