@@ -22,7 +22,8 @@ void push_triangle(Mesh& m, std::uint32_t a, std::uint32_t b, std::uint32_t c) {
 }
 
 Point3 vertex_of(const Mesh& m, std::uint32_t v) {
-    return {m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]};
+    const std::size_t i = 3 * std::size_t{v}; // 3 * v in 32 bits would wrap past 1.4e9 vertices
+    return {m.positions[i], m.positions[i + 1], m.positions[i + 2]};
 }
 
 /// Triangles of a (columns x rows) lattice of vertices numbered row by row from `base`; with
