@@ -1,11 +1,16 @@
 # The two entry points of the README. Both install missing Debian packages first.
 #   make bench   build Release and run the benchmark driver on its built-in scene
 #   make test    build Release and run the whole ctest suite
+# Reliability targets (docs/robustness.md, "Sanitizers, static analysis and fuzzing"):
+#   make sanitize  build with ASan + UBSan in build-asan and run the sanitizer test subset
+#   make lint      clang-tidy (.clang-tidy) on the library and support sources; fails on any finding
+#   make fuzz      build the libFuzzer targets (clang) in build-fuzz and run each FUZZ_SECONDS
+#   make fuzz-smoke  the same build, each target only replays its committed seed corpus
 BUILD ?= build
 JOBS ?= 2
 CMAKE_FLAGS ?=
 
-.PHONY: deps configure build test bench clean
+.PHONY: deps configure build test bench clean sanitize lint fuzz-build fuzz fuzz-smoke
 
 deps:
 	bash cmake/install-deps.sh
@@ -24,3 +29,55 @@ bench: build
 
 clean:
 	rm -rf $(BUILD)
+
+# AddressSanitizer + UndefinedBehaviorSanitizer build (its own directory, no benchmarks or
+# examples) running every test except the ones that cannot mean anything under the
+# sanitizers: the objdump code checks (instrumentation adds calls to every loop) and the
+# package consumer (a second, uninstrumented build). docs/robustness.md has the timing.
+ASAN_BUILD ?= build-asan
+SANITIZE_FLAGS = -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+SANITIZE_EXCLUDE ?= ^(vectorization_code_.*|package_consumer)$$
+
+sanitize: deps
+	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  "-DCMAKE_CXX_FLAGS=$(SANITIZE_FLAGS)" \
+	  -DKDPACK_BUILD_BENCHMARKS=OFF -DKDPACK_BUILD_EXAMPLES=OFF $(CMAKE_FLAGS)
+	cmake --build $(ASAN_BUILD) -j$(JOBS)
+	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/fuzz/lsan.supp \
+	  ctest --test-dir $(ASAN_BUILD) --output-on-failure -j$(JOBS) -LE slow -E '$(SANITIZE_EXCLUDE)'
+
+# clang-tidy needs only a configured tree (compile_commands.json), not a build. The files are
+# the library's and the support library's sources; their headers are checked through them
+# (HeaderFilterRegex in .clang-tidy).
+LINT_BUILD ?= build-lint
+LINT_SOURCES = $(shell git ls-files 'kernels/src/*.cpp' 'accel/src/*.cpp' 'benchmarks/support/src/*.cpp')
+
+lint:
+	bash cmake/install-deps.sh lint
+	cmake -S . -B $(LINT_BUILD) -DCMAKE_BUILD_TYPE=Release -DCMAKE_EXPORT_COMPILE_COMMANDS=ON \
+	  $(CMAKE_FLAGS) > /dev/null
+	run-clang-tidy-14 -p $(LINT_BUILD) -j$(JOBS) -quiet $(addprefix $(CURDIR)/,$(LINT_SOURCES))
+
+# libFuzzer targets (tests/fuzz): everything is compiled by clang with the fuzzer's coverage
+# hooks plus ASan + UBSan; the targets link the libFuzzer driver. No tests, benchmarks or
+# Embree in this tree. tests/fuzz/run.sh writes new inputs to $(FUZZ_BUILD)/corpus, never to
+# the committed seeds, and crash reproducers to $(FUZZ_BUILD)/artifacts.
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 60
+FUZZ_CXX ?= clang++-14
+FUZZ_FLAGS = -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+FUZZ_TARGETS = fuzz_scene_build fuzz_ply fuzz_off fuzz_obj fuzz_gltf fuzz_glb fuzz_gz
+
+fuzz-build:
+	bash cmake/install-deps.sh fuzz
+	cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=$(FUZZ_CXX) \
+	  "-DCMAKE_CXX_FLAGS=$(FUZZ_FLAGS)" -DKDPACK_BUILD_FUZZERS=ON -DKDPACK_BUILD_TESTS=OFF \
+	  -DKDPACK_BUILD_BENCHMARKS=OFF -DKDPACK_BUILD_EXAMPLES=OFF -DKDPACK_WITH_EMBREE=OFF $(CMAKE_FLAGS)
+	cmake --build $(FUZZ_BUILD) -j$(JOBS) --target $(FUZZ_TARGETS)
+
+fuzz: fuzz-build
+	bash tests/fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
+
+fuzz-smoke: fuzz-build
+	bash tests/fuzz/run.sh $(FUZZ_BUILD) 0 $(FUZZ_TARGETS)

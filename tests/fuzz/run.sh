@@ -7,7 +7,9 @@
 set -uo pipefail
 build=$1 seconds=$2
 shift 2
-seeds_root="$(cd "$(dirname "$0")" && pwd)/corpus"
+here="$(cd "$(dirname "$0")" && pwd)"
+seeds_root="$here/corpus"
+export LSAN_OPTIONS="suppressions=$here/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 failed=()
 for target in "$@"; do
   work="$build/corpus/$target" artifacts="$build/artifacts/$target/" log="$build/logs/$target.log"
