@@ -83,7 +83,7 @@ struct Scratch {
     void recycle(NodeTask&& task) {
         // A depth-first build has at most two live tasks per level; more spares would only
         // hold memory.
-        if (spare.size() >= 2 * kKdMaxDepth) return;
+        if (spare.size() >= 2 * static_cast<std::size_t>(kKdMaxDepth)) return;
         task.tris.clear();
         task.flat.clear();
         for (std::vector<Event>& list : task.events)
@@ -139,7 +139,7 @@ class Builder {
         KdBuildTree tb, ta;
         tbb::parallel_invoke([&] { tb = build(std::move(children.first), true); },
                              [&] { ta = build(std::move(children.second), true); });
-        return join(split, std::move(tb), std::move(ta));
+        return join(split, tb, ta);
     }
 
   private:
@@ -342,7 +342,8 @@ class Builder {
     }
 
     /// The tree with an inner root for `split` over the subtrees `below` and `above`.
-    static KdBuildTree join(const Split& split, KdBuildTree below, KdBuildTree above) {
+    static KdBuildTree join(const Split& split, const KdBuildTree& below,
+                            const KdBuildTree& above) {
         KdBuildTree tree;
         const auto below_base = std::uint32_t{1};
         const auto above_base = static_cast<std::uint32_t>(1 + below.nodes.size());
