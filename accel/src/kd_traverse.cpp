@@ -16,9 +16,15 @@
 // a ray lying in (or parallel to and near) a split plane visits both children over its whole
 // range. D_axis = 0 uses the finite 1/D = +-kParallelInverse, so that needs no special case.
 // The packet traversal (kd_packet_traversal.hpp) makes the same decisions.
+//
+// Leaves: each k-uniform block is tested as one SSE2 "one ray x 4 triangles" kernel
+// (simd/triangle_kernels.hpp; SSE2 is part of x86-64, so this TU needs no ISA dispatch),
+// bit-identical to the scalar test lane by lane in storage order; any-hit returns at the
+// first block with a hit.
 #include <cmath>
 
 #include "kdpack/kd_tree.hpp"
+#include "kdpack/simd/triangle_kernels.hpp"
 #include "kdpack/slab.hpp"
 
 namespace kdpack {
@@ -99,13 +105,10 @@ bool KdTree::traverse(const Ray& ray, Hit& hit, KdTraversalStats* stats) const {
         const std::uint32_t end = node.first_block() + node.block_count();
         for (std::uint32_t b = node.first_block(); b < end; ++b) {
             const Block& block = blocks_[b];
-            for (int lane = 0; lane < kBlockWidth; ++lane) {
-                if (!(block.valid_mask & (1u << lane))) continue;
-                if constexpr (Count) ++stats->triangle_tests;
-                if (kdpack::intersect(block.lane(lane), ray, hit)) {
-                    if constexpr (AnyHit) return true;
-                    found = true;
-                }
+            if constexpr (Count) stats->triangle_tests += block.count();
+            if (simd::intersect_block<AnyHit, xsimd::sse2>(ray, block, hit)) {
+                if constexpr (AnyHit) return true;
+                found = true;
             }
         }
         // A hit before this cell's exit and before every stacked cell is final.
