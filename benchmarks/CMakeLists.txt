@@ -33,7 +33,6 @@ if(KDPACK_WITH_EMBREE AND TARGET kdpack_support)
     kdpack_bench/agreement.cpp
     kdpack_bench/embree_build.cpp
     kdpack_bench/embree_modes.cpp
-    kdpack_bench/interim_support.cpp
     kdpack_bench/json_writer.cpp
     kdpack_bench/kdpack_build.cpp
     kdpack_bench/kdpack_modes.cpp

@@ -2,11 +2,13 @@
 //
 //   BM_Build/terrain_<triangles>/threads:<n>  SAH kd-tree build (KdTree::build) of procedural
 //       terrains of 8k to 524k triangles with 1 and 2 build threads (items = triangles).
-//   BM_Trace/<ray class>/<mode>  one thread tracing 256 x 256 primary rays and the shadow,
-//       ao and diffuse rays made from their hits (kdpack-bench's workloads) through Scene's
-//       single-ray, 16-wide packet and stream queries (items = rays). The scene is
-//       conference.ply.gz when the shared meshes are there, the built-in default scene
-//       otherwise (printed in the context as "trace_scene").
+//   BM_Trace/<ray class>/<mode>/kt:<K_T>  one thread tracing 256 x 256 primary rays and the
+//       shadow, ao and diffuse rays made from their hits (kdpack-bench's workloads) through
+//       Scene's single-ray, 16-wide packet and stream queries (items = rays), on trees built
+//       with traversal cost K_T = 15 (the default) and 30, so that one run compares the cost
+//       constants on the same rays. The scene is conference.ply.gz when the shared meshes
+//       are there, the built-in default scene otherwise (printed in the context as
+//       "trace_scene").
 //
 // Validate before timing (STYLE.md, practice 11): every build benchmark first checks 256
 // random rays of its tree against brute force over all triangles, and every trace benchmark
@@ -16,6 +18,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
+#include <iterator>
 #include <memory>
 #include <optional>
 #include <string>
@@ -32,6 +35,7 @@
 #include "kdpack_tools/procedural.hpp"
 #include "kdpack_tools/random.hpp"
 #include "scene_setup.hpp"
+#include "workload_bench.hpp"
 #include "workloads.hpp"
 
 namespace kdpack::bench {
@@ -91,10 +95,13 @@ void BM_Build(benchmark::State& state, std::size_t resolution) {
     state.counters["triangles"] = static_cast<double>(mesh.triangle_count());
 }
 
+/// K_T values the trace benchmarks build trees with (the first is the default).
+constexpr float kTraversalCosts[] = {15.0f, 30.0f};
+
 /// The trace benchmarks' scene, engines and workloads, made once on first use.
 struct TraceFixture {
     BenchScene scene;
-    std::unique_ptr<Scene> kdpack;
+    std::unique_ptr<Scene> kdpack[std::size(kTraversalCosts)];
     EmbreeEngine embree;
     std::vector<Workload> workloads;
     std::vector<TraceResults> references;
@@ -106,15 +113,20 @@ struct TraceFixture {
             options.scene = path->string();
         const Progress quiet(true);
         scene = setup_scene(options, quiet);
-        SceneOptions scene_options;
-        scene_options.build.threads = 2;
-        kdpack = std::make_unique<Scene>(scene.mesh.view(), scene_options);
+        for (std::size_t i = 0; i < std::size(kTraversalCosts); ++i) {
+            SceneOptions scene_options;
+            scene_options.build.threads = 2;
+            scene_options.build.traversal_cost = kTraversalCosts[i];
+            kdpack[i] = std::make_unique<Scene>(scene.mesh.view(), scene_options);
+        }
         embree.build_all(scene.mesh.view(), 1, quiet);
         const PrimaryWorkload primary = primary_workload(scene, options);
+        const std::vector<Hit> primary_hits =
+            trace_reference_hits(embree, primary.workload.rays, 2, 256);
         workloads.push_back(primary.workload);
-        references.push_back(reference(primary.workload));
+        references.push_back(TraceResults::from_hits(primary_hits));
         for (const char* name : {"shadow", "ao", "diffuse"}) {
-            workloads.push_back(secondary_workload(name, scene, primary, references.front()));
+            workloads.push_back(secondary_workload(name, scene, primary, primary_hits));
             references.push_back(reference(workloads.back()));
         }
     }
@@ -129,10 +141,10 @@ struct TraceFixture {
     }
 };
 
-void BM_Trace(benchmark::State& state, std::size_t workload, std::size_t mode) {
+void BM_Trace(benchmark::State& state, std::size_t workload, std::size_t mode, std::size_t kt) {
     TraceFixture& f = TraceFixture::get();
     const Workload& w = f.workloads[workload];
-    const TraceMode m = kdpack_modes(*f.kdpack, w.closest_hit)[mode];
+    const TraceMode m = kdpack_modes(*f.kdpack[kt], w.closest_hit)[mode];
     TraceResults results(w.rays.size());
     run_mode(m, w.rays, results, 1, 256);
     const Agreement a = compare(w.rays, f.references[workload], results, w.closest_hit,
@@ -165,11 +177,14 @@ int main(int argc, char** argv) {
     const char* workloads[] = {"primary", "shadow", "ao", "diffuse"};
     const char* modes[] = {"single", "packet4", "packet8", "packet16", "stream"};
     for (std::size_t w = 0; w < 4; ++w)
-        for (std::size_t m : {0u, 3u, 4u}) {
-            const std::string name = std::string("BM_Trace/") + workloads[w] + "/" + modes[m];
-            benchmark::RegisterBenchmark(name.c_str(), BM_Trace, w, m)
-                ->Unit(benchmark::kMillisecond);
-        }
+        for (std::size_t m : {0u, 3u, 4u})
+            for (std::size_t kt = 0; kt < std::size(kTraversalCosts); ++kt) {
+                const std::string name = std::string("BM_Trace/") + workloads[w] + "/" +
+                                         modes[m] + "/kt:" +
+                                         std::to_string(static_cast<int>(kTraversalCosts[kt]));
+                benchmark::RegisterBenchmark(name.c_str(), BM_Trace, w, m, kt)
+                    ->Unit(benchmark::kMillisecond);
+            }
     const auto scene = kdpack::tools::shared_scene("conference.ply.gz");
     benchmark::AddCustomContext("trace_scene", scene ? "conference" : "default (procedural)");
     benchmark::Initialize(&argc, argv);

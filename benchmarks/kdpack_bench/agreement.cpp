@@ -15,6 +15,15 @@ void note_example(Agreement& a, std::size_t i) {
 
 } // namespace
 
+TraceResults TraceResults::from_hits(std::span<const Hit> hits) {
+    TraceResults r(hits.size());
+    for (std::size_t i = 0; i < hits.size(); ++i) {
+        r.t[i] = hits[i].t;
+        r.prim[i] = hits[i].prim;
+    }
+    return r;
+}
+
 double Agreement::mismatch_fraction() const {
     if (rays == 0) return 0.0;
     return static_cast<double>(hit_mismatch + prim_mismatch) / static_cast<double>(rays);

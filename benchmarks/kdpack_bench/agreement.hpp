@@ -24,6 +24,8 @@ struct TraceResults {
     explicit TraceResults(std::size_t rays = 0) : t(rays, kInfinity), prim(rays, kInvalidPrim) {}
     std::size_t size() const { return prim.size(); }
     bool hit(std::size_t i) const { return prim[i] != kInvalidPrim; }
+    /// The closest-hit answers (t, prim) of full hits (a miss is Hit{}).
+    static TraceResults from_hits(std::span<const Hit> hits);
 };
 
 /// Distance tolerance: |t_a - t_b| <= relative * max(t_a, t_b) + absolute / |D|, with

@@ -61,7 +61,9 @@ int run(const Options& options, const std::string& command) {
     // Secondary rays start at the reference's primary hits, so primary rays are always traced.
     progress.step("primary rays: generating and tracing the reference");
     const PrimaryWorkload primary = primary_workload(scene, options);
-    const TraceResults primary_hits = trace_reference(embree, primary.workload, settings);
+    const std::vector<Hit> primary_full_hits = trace_reference_hits(
+        embree, primary.workload.rays, options.threads, static_cast<std::size_t>(options.tile));
+    const TraceResults primary_hits = TraceResults::from_hits(primary_full_hits);
     if (!options.png.empty()) {
         write_preview_png(options.png, options.width, options.height, primary, primary_hits,
                           scene.mesh);
@@ -70,7 +72,7 @@ int run(const Options& options, const std::string& command) {
     for (const std::string& name : options.workloads) {
         const Workload workload = name == "primary"
                                       ? primary.workload
-                                      : secondary_workload(name, scene, primary, primary_hits);
+                                      : secondary_workload(name, scene, primary, primary_full_hits);
         const TraceResults reference =
             name == "primary" ? primary_hits : trace_reference(embree, workload, settings);
         bench_workload(workload, reference, *kdpack.scene, embree, settings, progress, report);

@@ -27,8 +27,8 @@ std::optional<Options> parse_options(int argc, char** argv) {
          cxxopts::value(o.scene))
         ("workload", "comma-separated subset of primary,shadow,ao,diffuse (default: all)",
          cxxopts::value<std::vector<std::string>>())
-        ("camera", "eye and look-at point, optional vertical fov in degrees: "
-                   "ex,ey,ez,lx,ly,lz[,fov] (default: the scene's entry in the view table)",
+        ("camera", "eye, look-at point and vertical fov in degrees: ex,ey,ez,lx,ly,lz,fov "
+                   "(default: the scene's entry in the support library's view table)",
          cxxopts::value<std::string>())
         ("width", "image width of the primary rays", cxxopts::value(o.width))
         ("height", "image height of the primary rays", cxxopts::value(o.height))

@@ -12,7 +12,7 @@ namespace kdpack::bench {
 struct Options {
     std::string scene;                  ///< mesh file; empty = the built-in default scene
     std::vector<std::string> workloads; ///< subset of primary, shadow, ao, diffuse (in order)
-    std::optional<std::string> camera;  ///< "ex,ey,ez,lx,ly,lz[,fov]" overriding the view table
+    std::optional<std::string> camera;  ///< "ex,ey,ez,lx,ly,lz,fov" overriding the view table
     int width = 1024;
     int height = 1024;
     int threads = 2;    ///< tracing and kdpack build threads: 1 or 2

@@ -8,17 +8,11 @@
 
 #include <stb/stb_image_write.h>
 
+#include "kdpack_tools/workloads.hpp"
+
 namespace kdpack::bench {
 
 namespace {
-
-Vec3 unit_normal(const tools::Mesh& mesh, std::uint32_t prim) {
-    const MeshView view = mesh.view();
-    const Point3 a = view.corner(prim, 0);
-    const Vec3 n = cross(view.corner(prim, 1) - a, view.corner(prim, 2) - a);
-    const float len = length(n);
-    return len > 0.0f ? n / len : Vec3{0.0f, 0.0f, 1.0f};
-}
 
 std::uint8_t to_byte(float v) {
     return static_cast<std::uint8_t>(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f);
@@ -43,7 +37,7 @@ void write_preview_png(const std::string& path, int width, int height,
             px[0] = 40, px[1] = 44, px[2] = 56; // background
             continue;
         }
-        const Vec3 n = unit_normal(mesh, hits.prim[i]);
+        const Vec3 n = tools::unit_normal(mesh.view(), hits.prim[i]);
         const Vec3 d = normalize(primary.workload.rays[i].direction);
         const float facing = 0.35f + 0.65f * std::fabs(dot(n, d));
         const float depth = 1.0f - 0.6f * (hits.t[i] - near) / range;

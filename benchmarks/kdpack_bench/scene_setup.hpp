@@ -1,10 +1,10 @@
-// The scene of a run: its triangles (a file or the built-in procedural scene) and the camera
-// of the primary rays (the scene's entry in the view table, or --camera).
+// The scene of a run: its triangles (a file or the built-in procedural scene) and the view of
+// the primary rays (the scene's entry in the support library's view table, or --camera).
 #pragma once
 
 #include <string>
 
-#include "interim_support.hpp"
+#include "kdpack_tools/camera.hpp"
 #include "kdpack_tools/mesh_io.hpp"
 #include "options.hpp"
 #include "progress.hpp"
@@ -16,12 +16,12 @@ struct BenchScene {
     std::string name; ///< file stem ("conference") or the procedural scene's name
     Box3 bounds;
     double diagonal = 0.0; ///< length of the bounds' diagonal
-    interim::Camera camera;
-    std::string view_text; ///< "eye (x, y, z) -> look-at (x, y, z), fov f"
+    tools::View view;      ///< camera of the primary rays
+    std::string view_text; ///< tools::describe(view)
 };
 
-/// Loads options.scene (or makes the default scene) and sets up its camera. Throws
-/// kdpack::Error for an unreadable mesh and std::invalid_argument for a malformed --camera.
+/// Loads options.scene (or makes the default scene) and picks its view. Throws kdpack::Error
+/// for an unreadable mesh or a malformed --camera (the latter before loading anything).
 BenchScene setup_scene(const Options& options, const Progress& progress);
 
 } // namespace kdpack::bench

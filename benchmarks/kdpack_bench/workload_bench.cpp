@@ -1,7 +1,9 @@
 #include "workload_bench.hpp"
 
 #include "embree_modes.hpp"
+#include "kdpack/parallel.hpp"
 #include "kdpack_modes.hpp"
+#include "kdpack_tools/fp_mode.hpp"
 #include "timing.hpp"
 
 namespace kdpack::bench {
@@ -12,6 +14,20 @@ TraceResults trace_reference(const EmbreeEngine& embree, const Workload& workloa
     run_mode(embree_single_mode(embree.robust_high(), workload.closest_hit), workload.rays, results,
              settings.options.threads, static_cast<std::size_t>(settings.options.tile));
     return results;
+}
+
+std::vector<Hit> trace_reference_hits(const EmbreeEngine& embree, std::span<const Ray> rays,
+                                      int threads, std::size_t tile) {
+    std::vector<Hit> hits(rays.size());
+    const tools::EmbreeScene& reference = embree.robust_high();
+    parallel_for_tiles(rays.size(), tile, threads, [&](std::size_t begin, std::size_t end) {
+        tools::enable_ftz_daz();
+        for (std::size_t i = begin; i < end; ++i) {
+            Ray ray = rays[i];
+            reference.intersect1(ray, hits[i]);
+        }
+    });
+    return hits;
 }
 
 void bench_workload(const Workload& workload, const TraceResults& reference, const Scene& kdpack,

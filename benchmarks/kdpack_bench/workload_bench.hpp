@@ -1,6 +1,9 @@
 // One workload through every engine/mode: validate against the reference, then time.
 #pragma once
 
+#include <span>
+#include <vector>
+
 #include "agreement.hpp"
 #include "embree_build.hpp"
 #include "kdpack/scene.hpp"
@@ -24,6 +27,11 @@ inline constexpr const char* kReferenceName = "embree/rtcIntersect1 ROBUST (HIGH
 /// The reference answers of `workload`: Embree's watertight (ROBUST) single-ray query.
 TraceResults trace_reference(const EmbreeEngine& embree, const Workload& workload,
                              const BenchSettings& settings);
+
+/// The reference's full closest hits (with barycentrics, which the secondary ray generators
+/// need) of `rays`, on the same tile scheduler as every mode.
+std::vector<Hit> trace_reference_hits(const EmbreeEngine& embree, std::span<const Ray> rays,
+                                      int threads, std::size_t tile);
 
 /// Traces `workload` with every kdpack and Embree mode. Each mode's first run is compared
 /// with `reference` (and is the mode's warm-up); then options.reps timed runs follow. Appends

@@ -1,11 +1,15 @@
 // The four ray workloads, generated once per run and traced by every engine and mode:
 // primary (camera, closest hit), shadow (primary hit -> point light, any hit), ao (8 cosine
 // rays per primary hit within 5 % of the scene diagonal, any hit), diffuse (1 cosine ray per
-// primary hit, closest hit, unbounded). Rays are cleaned for Embree once (its Debian build
-// asserts on NaN/Inf and tnear < 0), so both engines see exactly the same rays.
+// primary hit, closest hit, unbounded). The camera and the secondary generators are the
+// support library's (kdpack_tools/camera.hpp, workloads.hpp), shared with kdpack-render and
+// kdpack-traversal-stats; only the primary rays' order (pixel_order.hpp) is the driver's. Rays
+// are cleaned for Embree once (its Debian build asserts on NaN/Inf and tnear < 0), so both
+// engines see exactly the same rays.
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -29,11 +33,13 @@ struct PrimaryWorkload {
     std::vector<std::uint32_t> pixel;
 };
 
-/// options.width x options.height rays through pixel centres of the scene's camera.
+/// options.width x options.height rays through pixel centres of the scene's view.
 PrimaryWorkload primary_workload(const BenchScene& scene, const Options& options);
 
-/// "shadow", "ao" or "diffuse" rays from the primary hits, in primary ray order.
+/// "shadow", "ao" or "diffuse" rays from `primary_hits` (hit i of primary ray i, with its
+/// barycentrics: the generators place origins by them), in primary ray order. Throws
+/// std::invalid_argument for another name.
 Workload secondary_workload(const std::string& name, const BenchScene& scene,
-                            const PrimaryWorkload& primary, const TraceResults& primary_hits);
+                            const PrimaryWorkload& primary, std::span<const Hit> primary_hits);
 
 } // namespace kdpack::bench
