@@ -179,9 +179,9 @@ int main(int argc, char** argv) {
     for (std::size_t w = 0; w < 4; ++w)
         for (std::size_t m : {0u, 3u, 4u})
             for (std::size_t kt = 0; kt < std::size(kTraversalCosts); ++kt) {
-                const std::string name = std::string("BM_Trace/") + workloads[w] + "/" +
-                                         modes[m] + "/kt:" +
-                                         std::to_string(static_cast<int>(kTraversalCosts[kt]));
+                const std::string name =
+                    std::string("BM_Trace/") + workloads[w] + "/" + modes[m] +
+                    "/kt:" + std::to_string(static_cast<int>(kTraversalCosts[kt]));
                 benchmark::RegisterBenchmark(name.c_str(), BM_Trace, w, m, kt)
                     ->Unit(benchmark::kMillisecond);
             }
