@@ -350,7 +350,12 @@ TEST_F(MeshIo, NonFiniteCoordinatesLoadAndTheSceneSkipsTheirTriangles) {
         EXPECT_EQ(scene.report().triangles.kept, 7 * instances) << name;
         SceneOptions strict;
         strict.strict = true;
-        EXPECT_THROW(Scene(mesh.view(), strict), Error) << name;
+        try {
+            const Scene rejected(mesh.view(), strict);
+            ADD_FAILURE() << name << ": strict Scene built";
+        } catch (const Error& e) {
+            EXPECT_EQ(e.code(), ErrorCode::invalid_mesh) << name << ": " << e.what();
+        }
     }
 }
 
