@@ -170,13 +170,11 @@ class Builder {
             std::size_t left = 0, right = n;
             for (std::size_t i = 0; i < events.size();) {
                 const float p = events[i].pos;
-                std::size_t ends = 0, planars = 0, starts = 0;
-                for (; i < events.size() && events[i].pos == p && events[i].type() == kEnd; ++i)
-                    ++ends;
-                for (; i < events.size() && events[i].pos == p && events[i].type() == kPlanar; ++i)
-                    ++planars;
-                for (; i < events.size() && events[i].pos == p && events[i].type() == kStart; ++i)
-                    ++starts;
+                // Events at one position, counted by type (ends, planars, starts) in one pass.
+                std::size_t at_p[3] = {0, 0, 0};
+                for (; i < events.size() && events[i].pos == p; ++i)
+                    ++at_p[events[i].type()];
+                const std::size_t ends = at_p[kEnd], planars = at_p[kPlanar], starts = at_p[kStart];
                 right -= planars + ends;
                 // Planes on the voxel boundary would cut off an empty child of zero volume,
                 // which the empty bonus would make attractive forever.
