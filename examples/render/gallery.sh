@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Renders docs/gallery.md's pictures: AO + point light and the kd-tree step heat map of the
-# built-in scene and every shared scene, 512 x 512, into docs/img/.
+# built-in scene and every shared scene, 512 x 512, into docs/img/, then recompresses them
+# losslessly (python3-pil) to keep the repository small.
 # Usage: examples/render/gallery.sh BUILD_DIR STATS_BUILD_DIR
 #   BUILD_DIR        a normal build (cmake -S . -B build)
 #   STATS_BUILD_DIR  a build with -DKDPACK_STATS=ON (for --debug steps)
@@ -22,3 +23,17 @@ render default
 for f in "$scenes"/*.ply.gz; do
     render "$(basename "$f" .ply.gz)" --scene "$f"
 done
+
+# Lossless recompression: the step maps have at most 33 colours (32 bands and black), so a
+# palette PNG holds them exactly (about a third of the size); the grey AO images only get
+# zlib's best effort. An image with more colours than a palette holds is left as it is.
+/usr/bin/python3 - "$out"/*-ao.png "$out"/*-steps.png <<'EOF'
+import sys
+from PIL import Image
+for path in sys.argv[1:]:
+    image = Image.open(path)
+    image.load()
+    if image.mode == "RGB" and image.getcolors(256) is not None:
+        image = image.convert("P", palette=Image.Palette.ADAPTIVE, colors=256)
+    image.save(path, optimize=True)
+EOF
