@@ -47,11 +47,35 @@ std::uint32_t trace_lanes(const KdTree& tree, RayPacket<W>& rays, HitPacket<W>* 
     return result;
 }
 
+/// The scalar fallback of the group queries: trace_lanes packet by packet.
+template <bool AnyHit, bool Count, int W>
+void trace_group_lanes(const KdTree& tree, std::span<RayPacket<W>> rays, HitPacket<W>* hits,
+                       const int* valid, PacketTraversalStats* stats) {
+    for (std::size_t m = 0; m < rays.size(); ++m) {
+        std::uint32_t bits = 0;
+        for (int i = 0; i < W; ++i)
+            bits |= std::uint32_t{valid[m * W + static_cast<std::size_t>(i)] != 0} << i;
+        const std::uint32_t hit =
+            trace_lanes<AnyHit, Count, W>(tree, rays[m], AnyHit ? nullptr : hits + m, bits, stats);
+        if constexpr (AnyHit) {
+            for (std::uint32_t b = hit; b != 0; b &= b - 1)
+                rays[m].tfar[std::countr_zero(b)] = -kInfinity;
+        }
+    }
+}
+
 template <int W>
 constexpr PacketTracer<W> scalar_tracer() {
     constexpr bool kCount = KdTree::kStatsEnabled;
-    return {Isa::scalar, &trace_lanes<false, false, W>, &trace_lanes<true, false, W>,
-            &trace_lanes<false, kCount, W>, &trace_lanes<true, kCount, W>};
+    return {Isa::scalar,
+            &trace_lanes<false, false, W>,
+            &trace_lanes<true, false, W>,
+            &trace_lanes<false, kCount, W>,
+            &trace_lanes<true, kCount, W>,
+            &trace_group_lanes<false, false, W>,
+            &trace_group_lanes<true, false, W>,
+            &trace_group_lanes<false, kCount, W>,
+            &trace_group_lanes<true, kCount, W>};
 }
 
 constexpr PacketTracer<4> kScalar4 = scalar_tracer<4>();
@@ -184,6 +208,62 @@ void Scene::occluded(RayPacket<W>& rays, std::span<const int, std::size_t(W)> va
     mark_occluded(rays,
                   tracer<W>().occluded_counted(tree_, rays, nullptr, lane_bits<W>(valid), &stats));
 }
+
+namespace {
+
+/// The group queries' argument check: one hit packet per ray packet, W valid flags per packet.
+template <int W>
+void check_group(std::size_t packets, std::size_t hits, std::size_t valid) {
+    if (hits != packets || valid != packets * W)
+        throw Error(ErrorCode::invalid_argument, "packet group: " + std::to_string(packets) +
+                                                     " ray packets need as many hit "
+                                                     "packets and " +
+                                                     std::to_string(packets * W) +
+                                                     " valid flags, got " + std::to_string(hits) +
+                                                     " and " + std::to_string(valid));
+}
+
+} // namespace
+
+template <int W>
+void Scene::intersect(std::span<RayPacket<W>> rays, std::span<HitPacket<W>> hits,
+                      std::span<const int> valid) const {
+    check_group<W>(rays.size(), hits.size(), valid.size());
+    tracer<W>().intersect_group(tree_, rays, hits.data(), valid.data(), nullptr);
+}
+
+template <int W>
+void Scene::occluded(std::span<RayPacket<W>> rays, std::span<const int> valid) const {
+    check_group<W>(rays.size(), rays.size(), valid.size());
+    tracer<W>().occluded_group(tree_, rays, nullptr, valid.data(), nullptr);
+}
+
+template <int W>
+void Scene::intersect(std::span<RayPacket<W>> rays, std::span<HitPacket<W>> hits,
+                      std::span<const int> valid, PacketTraversalStats& stats) const {
+    check_group<W>(rays.size(), hits.size(), valid.size());
+    tracer<W>().intersect_group_counted(tree_, rays, hits.data(), valid.data(), &stats);
+}
+
+template <int W>
+void Scene::occluded(std::span<RayPacket<W>> rays, std::span<const int> valid,
+                     PacketTraversalStats& stats) const {
+    check_group<W>(rays.size(), rays.size(), valid.size());
+    tracer<W>().occluded_group_counted(tree_, rays, nullptr, valid.data(), &stats);
+}
+
+#define KDPACK_GROUP_QUERIES(W)                                                                    \
+    template void Scene::intersect<W>(std::span<RayPacket<W>>, std::span<HitPacket<W>>,            \
+                                      std::span<const int>) const;                                 \
+    template void Scene::occluded<W>(std::span<RayPacket<W>>, std::span<const int>) const;         \
+    template void Scene::intersect<W>(std::span<RayPacket<W>>, std::span<HitPacket<W>>,            \
+                                      std::span<const int>, PacketTraversalStats&) const;          \
+    template void Scene::occluded<W>(std::span<RayPacket<W>>, std::span<const int>,                \
+                                     PacketTraversalStats&) const;
+KDPACK_GROUP_QUERIES(4)
+KDPACK_GROUP_QUERIES(8)
+KDPACK_GROUP_QUERIES(16)
+#undef KDPACK_GROUP_QUERIES
 
 template void Scene::intersect<4>(RayPacket<4>&, HitPacket<4>&, std::span<const int, 4>) const;
 template void Scene::intersect<8>(RayPacket<8>&, HitPacket<8>&, std::span<const int, 8>) const;

@@ -71,12 +71,47 @@ TraceMode stream_mode(const Scene& scene, bool closest_hit) {
             }};
 }
 
+// The tile as 16-wide packets traced together by Scene's group queries (large coherent
+// packets); the packets are loaded and read back as in the packet modes.
+TraceMode group_mode(const Scene& scene, bool closest_hit) {
+    constexpr int W = 16;
+    return {"kdpack", "group16",
+            [&scene, closest_hit](std::span<const Ray> rays, TraceResults& out, std::size_t b,
+                                  std::size_t e) {
+                const std::size_t packets = (e - b + W - 1) / W;
+                std::span<RayPacket<W>> ray_packets =
+                    std::span(scratch<RayPacket<W>>(packets)).first(packets);
+                std::span<HitPacket<W>> hit_packets =
+                    std::span(scratch<HitPacket<W>>(packets)).first(packets);
+                std::span<int> valid = std::span(scratch<int>(packets * W)).first(packets * W);
+                for (std::size_t m = 0; m < packets; ++m)
+                    load_packet<W>(rays.first(e), b + m * W, ray_packets[m], hit_packets[m],
+                                   valid.data() + m * W);
+                if (closest_hit)
+                    scene.intersect<W>(ray_packets, hit_packets, valid);
+                else
+                    scene.occluded<W>(ray_packets, valid);
+                for (std::size_t i = 0; i < e - b; ++i) {
+                    const RayPacket<W>& r = ray_packets[i / W];
+                    const int lane = static_cast<int>(i % W);
+                    if (closest_hit) {
+                        const std::uint32_t prim = hit_packets[i / W].prim_id[lane];
+                        out.t[b + i] = prim != kInvalidPrim ? r.tfar[lane] : kInfinity;
+                        out.prim[b + i] = prim;
+                    } else {
+                        out.prim[b + i] =
+                            r.tfar[lane] == -kInfinity ? TraceResults::kOccluded : kInvalidPrim;
+                    }
+                }
+            }};
+}
+
 } // namespace
 
 std::vector<TraceMode> kdpack_modes(const Scene& scene, bool closest_hit) {
-    return {single_mode(scene, closest_hit), packet_mode<4>(scene, closest_hit),
+    return {single_mode(scene, closest_hit),    packet_mode<4>(scene, closest_hit),
             packet_mode<8>(scene, closest_hit), packet_mode<16>(scene, closest_hit),
-            stream_mode(scene, closest_hit)};
+            stream_mode(scene, closest_hit),    group_mode(scene, closest_hit)};
 }
 
 } // namespace kdpack::bench

@@ -27,21 +27,27 @@ struct alignas(64) PacketSlot {
 /// Fills `slot` with rays[begin, begin + W) (fewer at the end of the buffer: the remaining
 /// lanes are inactive and hold a harmless ray). Hits are cleared. Returns the active lanes.
 template <int W>
-int load_packet(std::span<const Ray> rays, std::size_t begin, PacketSlot<W>& slot) {
+int load_packet(std::span<const Ray> rays, std::size_t begin, RayPacket<W>& packet,
+                HitPacket<W>& hits, int* valid) {
     const int n = static_cast<int>(std::min<std::size_t>(W, rays.size() - begin));
     for (int i = 0; i < W; ++i) {
         // Inactive lanes get an empty window at the origin: never traced, never an Embree
         // assertion.
         const Ray ray = i < n ? rays[begin + i] : Ray{{0, 0, 0}, {0, 0, 1}, 0.0f, 0.0f};
-        set_ray(slot.rays, i, ray);
-        slot.rays.time[i] = 0.0f;
-        slot.rays.mask[i] = 0xffffffffu;
-        slot.rays.id[i] = static_cast<std::uint32_t>(i);
-        slot.rays.flags[i] = 0;
-        slot.valid[i] = i < n ? -1 : 0;
+        set_ray(packet, i, ray);
+        packet.time[i] = 0.0f;
+        packet.mask[i] = 0xffffffffu;
+        packet.id[i] = static_cast<std::uint32_t>(i);
+        packet.flags[i] = 0;
+        valid[i] = i < n ? -1 : 0;
     }
-    clear_hits(slot.hits);
+    clear_hits(hits);
     return n;
+}
+
+template <int W>
+int load_packet(std::span<const Ray> rays, std::size_t begin, PacketSlot<W>& slot) {
+    return load_packet<W>(rays, begin, slot.rays, slot.hits, slot.valid);
 }
 
 /// Closest hits, one ray at a time: query(Ray&, Hit&) -> bool.

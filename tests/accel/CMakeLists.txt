@@ -9,3 +9,5 @@ kdpack_add_test(packet_test SOURCES packet_test.cpp LIBS kdpack::accel kdpack::s
                 LABELS "accel")
 kdpack_add_test(scene_test SOURCES scene_test.cpp LIBS kdpack::accel LABELS "accel")
 kdpack_add_test(stream_test SOURCES stream_test.cpp LIBS kdpack::accel LABELS "accel")
+kdpack_add_test(group_test SOURCES group_test.cpp LIBS kdpack::accel kdpack::support
+                LABELS "accel")
