@@ -47,35 +47,11 @@ std::uint32_t trace_lanes(const KdTree& tree, RayPacket<W>& rays, HitPacket<W>* 
     return result;
 }
 
-/// The scalar fallback of the group queries: trace_lanes packet by packet.
-template <bool AnyHit, bool Count, int W>
-void trace_group_lanes(const KdTree& tree, std::span<RayPacket<W>> rays, HitPacket<W>* hits,
-                       const int* valid, PacketTraversalStats* stats) {
-    for (std::size_t m = 0; m < rays.size(); ++m) {
-        std::uint32_t bits = 0;
-        for (int i = 0; i < W; ++i)
-            bits |= std::uint32_t{valid[m * W + static_cast<std::size_t>(i)] != 0} << i;
-        const std::uint32_t hit =
-            trace_lanes<AnyHit, Count, W>(tree, rays[m], AnyHit ? nullptr : hits + m, bits, stats);
-        if constexpr (AnyHit) {
-            for (std::uint32_t b = hit; b != 0; b &= b - 1)
-                rays[m].tfar[std::countr_zero(b)] = -kInfinity;
-        }
-    }
-}
-
 template <int W>
 constexpr PacketTracer<W> scalar_tracer() {
     constexpr bool kCount = KdTree::kStatsEnabled;
-    return {Isa::scalar,
-            &trace_lanes<false, false, W>,
-            &trace_lanes<true, false, W>,
-            &trace_lanes<false, kCount, W>,
-            &trace_lanes<true, kCount, W>,
-            &trace_group_lanes<false, false, W>,
-            &trace_group_lanes<true, false, W>,
-            &trace_group_lanes<false, kCount, W>,
-            &trace_group_lanes<true, kCount, W>};
+    return {Isa::scalar, &trace_lanes<false, false, W>, &trace_lanes<true, false, W>,
+            &trace_lanes<false, kCount, W>, &trace_lanes<true, kCount, W>};
 }
 
 constexpr PacketTracer<4> kScalar4 = scalar_tracer<4>();
@@ -225,31 +201,37 @@ void check_group(std::size_t packets, std::size_t hits, std::size_t valid) {
 
 } // namespace
 
+// The group queries trace packet by packet: the large-packet traversals tried so far were
+// slower than the packet traversal (docs/performance-log.md, "Coherent rays").
 template <int W>
 void Scene::intersect(std::span<RayPacket<W>> rays, std::span<HitPacket<W>> hits,
                       std::span<const int> valid) const {
     check_group<W>(rays.size(), hits.size(), valid.size());
-    tracer<W>().intersect_group(tree_, rays, hits.data(), valid.data(), nullptr);
+    for (std::size_t m = 0; m < rays.size(); ++m)
+        intersect<W>(rays[m], hits[m], valid.subspan(m * W).template first<W>());
 }
 
 template <int W>
 void Scene::occluded(std::span<RayPacket<W>> rays, std::span<const int> valid) const {
     check_group<W>(rays.size(), rays.size(), valid.size());
-    tracer<W>().occluded_group(tree_, rays, nullptr, valid.data(), nullptr);
+    for (std::size_t m = 0; m < rays.size(); ++m)
+        occluded<W>(rays[m], valid.subspan(m * W).template first<W>());
 }
 
 template <int W>
 void Scene::intersect(std::span<RayPacket<W>> rays, std::span<HitPacket<W>> hits,
                       std::span<const int> valid, PacketTraversalStats& stats) const {
     check_group<W>(rays.size(), hits.size(), valid.size());
-    tracer<W>().intersect_group_counted(tree_, rays, hits.data(), valid.data(), &stats);
+    for (std::size_t m = 0; m < rays.size(); ++m)
+        intersect<W>(rays[m], hits[m], valid.subspan(m * W).template first<W>(), stats);
 }
 
 template <int W>
 void Scene::occluded(std::span<RayPacket<W>> rays, std::span<const int> valid,
                      PacketTraversalStats& stats) const {
     check_group<W>(rays.size(), rays.size(), valid.size());
-    tracer<W>().occluded_group_counted(tree_, rays, nullptr, valid.data(), &stats);
+    for (std::size_t m = 0; m < rays.size(); ++m)
+        occluded<W>(rays[m], valid.subspan(m * W).template first<W>(), stats);
 }
 
 #define KDPACK_GROUP_QUERIES(W)                                                                    \

@@ -1,4 +1,4 @@
-// Group queries (large coherent packets, kd_group_traversal.hpp): every lane of a group of
+// Group queries (Scene::intersect/occluded on a span of packets): every lane of a group of
 // W-wide packets traced together must have the closest hit of the single ray and of the
 // same packet traced alone by the packet query (same t bit for bit, same prim, u, v or a
 // true tie), on a sample the exhaustive reference's, and their occlusion; inactive lanes

@@ -125,12 +125,12 @@ class Scene {
     void occluded(RayPacket<W>& rays, std::span<const int, std::size_t(W)> valid,
                   PacketTraversalStats& stats) const;
 
-    /// Closest hits of a group of W-wide packets traced together as large coherent packets
-    /// (up to 256 rays at a time, e.g. a 16 x 16 pixel tile as 16 packets of 16): lane i of
-    /// rays[m] is traced iff valid[m * W + i] != 0; results and untouched lanes exactly as
-    /// intersect() on each packet with its W flags. Fastest when the rays of a group are
-    /// coherent (neighbouring pixels, or rays towards one point light); any rays are correct.
-    /// Throws kdpack::Error (invalid_argument) unless hits.size() == rays.size() and
+    /// Closest hits of a group of W-wide packets, e.g. a 16 x 16 pixel tile as 16 packets of
+    /// 16 (the entry point for large coherent packets): lane i of rays[m] is traced iff
+    /// valid[m * W + i] != 0; results and untouched lanes exactly as intersect() on each
+    /// packet with its W flags. The packets are traced one by one: the group traversals
+    /// measured so far were slower (docs/performance-log.md, "Coherent rays"). Throws
+    /// kdpack::Error (invalid_argument) unless hits.size() == rays.size() and
     /// valid.size() == W * rays.size().
     template <int W>
     void intersect(std::span<RayPacket<W>> rays, std::span<HitPacket<W>> hits,
@@ -141,8 +141,7 @@ class Scene {
     /// valid.size() == W * rays.size().
     template <int W>
     void occluded(std::span<RayPacket<W>> rays, std::span<const int> valid) const;
-    /// The group intersect() that also adds its work to `stats`; there a `packet` is one
-    /// group of sign-coherent register packets and an inner step one step of the group.
+    /// The group intersect() that also adds its work to `stats`.
     template <int W>
     void intersect(std::span<RayPacket<W>> rays, std::span<HitPacket<W>> hits,
                    std::span<const int> valid, PacketTraversalStats& stats) const;

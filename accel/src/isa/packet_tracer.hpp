@@ -10,7 +10,6 @@
 #pragma once
 
 #include <cstdint>
-#include <span>
 
 #include "kdpack/isa.hpp"
 #include "kdpack/kd_tree.hpp"
@@ -23,10 +22,6 @@ template <bool AnyHit, bool Count, class Arch, int W>
 std::uint32_t trace_memory_packet(const KdTree& tree, kdpack::RayPacket<W>& rays,
                                   kdpack::HitPacket<W>* hits, std::uint32_t valid,
                                   PacketTraversalStats* stats);
-// Defined in kdpack/kd_group_traversal.hpp, instantiated only in the per-ISA TUs.
-template <bool AnyHit, bool Count, class Arch, int W>
-void trace_packet_group(const KdTree& tree, std::span<kdpack::RayPacket<W>> rays,
-                        kdpack::HitPacket<W>* hits, const int* valid, PacketTraversalStats* stats);
 } // namespace kdpack::simd
 
 namespace kdpack::detail {
@@ -40,32 +35,19 @@ struct PacketTracer {
     /// (non-null) when KdTree::kStatsEnabled, and are the plain forms otherwise.
     using Trace = std::uint32_t (*)(const KdTree& tree, RayPacket<W>& rays, HitPacket<W>* hits,
                                     std::uint32_t valid, PacketTraversalStats* stats);
-    /// Traces the memory packets `rays` together as large coherent groups (lane i of packet
-    /// m is traced iff valid[m * W + i] != 0). Closest hit (`hits` non-null, one per packet):
-    /// records hits the Embree way. Occlusion (`hits` null): sets tfar = -inf in the occluded
-    /// lanes. The counting forms add their work to `*stats` as Trace's do.
-    using GroupTrace = void (*)(const KdTree& tree, std::span<RayPacket<W>> rays,
-                                HitPacket<W>* hits, const int* valid, PacketTraversalStats* stats);
     Isa isa;
     Trace intersect, occluded, intersect_counted, occluded_counted;
-    GroupTrace intersect_group, occluded_group, intersect_group_counted, occluded_group_counted;
 };
 
 /// The table of Arch's instantiations for W-wide memory packets.
 template <class Arch, int W>
 constexpr PacketTracer<W> make_packet_tracer(Isa isa) {
     using simd::trace_memory_packet;
-    using simd::trace_packet_group;
     constexpr bool kCount = KdTree::kStatsEnabled;
-    return {isa,
-            &trace_memory_packet<false, false, Arch, W>,
+    return {isa, &trace_memory_packet<false, false, Arch, W>,
             &trace_memory_packet<true, false, Arch, W>,
             &trace_memory_packet<false, kCount, Arch, W>,
-            &trace_memory_packet<true, kCount, Arch, W>,
-            &trace_packet_group<false, false, Arch, W>,
-            &trace_packet_group<true, false, Arch, W>,
-            &trace_packet_group<false, kCount, Arch, W>,
-            &trace_packet_group<true, kCount, Arch, W>};
+            &trace_memory_packet<true, kCount, Arch, W>};
 }
 
 namespace sse4 {

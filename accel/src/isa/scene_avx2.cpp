@@ -1,6 +1,5 @@
 // AVX2 + FMA packet traversal (8-lane register packets) for 8- and 16-wide memory packets.
 // Compiled with kdpack_isa_sources(avx2) and -ffp-contract=off (accel/CMakeLists.txt).
-#include "kdpack/kd_group_traversal.hpp"
 #include "kdpack/kd_packet_traversal.hpp"
 #include "packet_tracer.hpp"
 

@@ -1,6 +1,5 @@
 // AVX-512 F/DQ/BW/VL packet traversal (16-lane register packets) for 16-wide memory packets.
 // Compiled with kdpack_isa_sources(avx512) and -ffp-contract=off (accel/CMakeLists.txt).
-#include "kdpack/kd_group_traversal.hpp"
 #include "kdpack/kd_packet_traversal.hpp"
 #include "packet_tracer.hpp"
 

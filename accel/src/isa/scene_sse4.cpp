@@ -1,6 +1,5 @@
 // SSE4.2 packet traversal (4-lane register packets) for 4-, 8- and 16-wide memory packets.
 // Compiled with kdpack_isa_sources(sse4) and -ffp-contract=off (accel/CMakeLists.txt).
-#include "kdpack/kd_group_traversal.hpp"
 #include "kdpack/kd_packet_traversal.hpp"
 #include "packet_tracer.hpp"
 
