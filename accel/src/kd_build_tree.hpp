@@ -15,6 +15,7 @@
 #include "kdpack/mesh.hpp"
 #include "kdpack/simd/aligned_vector.hpp"
 #include "kdpack/triangle_accel.hpp"
+#include "kdpack/triangle_watertight.hpp"
 
 namespace kdpack::detail {
 
@@ -70,5 +71,13 @@ void flatten_kd_tree(const KdBuildTree& tree, std::span<const PrecomputedTriangl
                      const Box3& bounds, const KdBuildOptions& options,
                      AlignedVector<KdNode>& nodes, TriangleBlockVector<M>& blocks,
                      KdBuildReport& report);
+
+/// The watertight mode's leaf blocks: for every block of `blocks`, one WatertightBlock holding
+/// the same triangles (their vertices read from `mesh`) in the same lanes, so that a leaf's
+/// block range indexes both arrays and the nodes serve both. Adds their size to `report`
+/// (watertight_block_bytes, bytes, bytes_per_triangle).
+template <int M>
+void make_watertight_blocks(std::span<const TriangleBlock<M>> blocks, const MeshView& mesh,
+                            WatertightBlockVector<M>& out, KdBuildReport& report);
 
 } // namespace kdpack::detail

@@ -122,9 +122,40 @@ void flatten_kd_tree(const KdBuildTree& tree, std::span<const PrecomputedTriangl
         kept > 0 ? static_cast<double>(report.bytes) / static_cast<double>(kept) : 0.0;
 }
 
+template <int M>
+void make_watertight_blocks(std::span<const TriangleBlock<M>> blocks, const MeshView& mesh,
+                            WatertightBlockVector<M>& out, KdBuildReport& report) {
+    out.clear();
+    out.resize(blocks.size());
+    for (std::size_t b = 0; b < blocks.size(); ++b) {
+        const TriangleBlock<M>& in = blocks[b];
+        WatertightBlock<M>& block = out[b];
+        // Padding lanes: all vertices at the origin (zero area, never hit), as
+        // append_watertight_blocks pads.
+        for (int lane = 0; lane < M; ++lane) {
+            const bool real = (in.valid_mask >> lane) & 1u;
+            for (int v = 0; v < 3; ++v) {
+                const Point3 p = real ? mesh.corner(in.prim[lane], v) : Point3{};
+                for (int axis = 0; axis < 3; ++axis)
+                    block.vertex[v][axis][lane] = p[axis];
+            }
+            block.prim[lane] = in.prim[lane];
+        }
+        block.valid_mask = in.valid_mask;
+    }
+    report.watertight_block_bytes = out.size() * sizeof(WatertightBlock<M>);
+    report.bytes += report.watertight_block_bytes;
+    const std::size_t kept = report.triangles.kept;
+    report.bytes_per_triangle =
+        kept > 0 ? static_cast<double>(report.bytes) / static_cast<double>(kept) : 0.0;
+}
+
 template void
 flatten_kd_tree<KdTree::kBlockWidth>(const KdBuildTree&, std::span<const PrecomputedTriangle>,
                                      const Box3&, const KdBuildOptions&, AlignedVector<KdNode>&,
                                      TriangleBlockVector<KdTree::kBlockWidth>&, KdBuildReport&);
+template void make_watertight_blocks<KdTree::kBlockWidth>(
+    std::span<const TriangleBlock<KdTree::kBlockWidth>>, const MeshView&,
+    WatertightBlockVector<KdTree::kBlockWidth>&, KdBuildReport&);
 
 } // namespace kdpack::detail

@@ -17,6 +17,9 @@
 // range. D_axis = 0 uses the finite 1/D = +-kParallelInverse, so that needs no special case.
 // The packet traversal (kd_packet_traversal.hpp) makes the same decisions.
 //
+// Leaves run the projection test on blocks_ or, in the watertight mode, the watertight test
+// on watertight_blocks_ (same block indices): a template parameter, chosen once per ray.
+//
 // Leaves: each k-uniform block is tested as one SSE2 "one ray x 4 triangles" kernel
 // (simd/triangle_kernels.hpp; SSE2 is part of x86-64, so this TU needs no ISA dispatch),
 // bit-identical to the scalar test lane by lane in storage order; any-hit returns at the
@@ -25,6 +28,7 @@
 
 #include "kdpack/kd_tree.hpp"
 #include "kdpack/simd/triangle_kernels.hpp"
+#include "kdpack/simd/triangle_watertight_kernels.hpp"
 #include "kdpack/slab.hpp"
 
 namespace kdpack {
@@ -44,9 +48,11 @@ bool traceable(const Ray& ray) {
 
 } // namespace
 
-template <bool AnyHit, bool Count>
+template <bool AnyHit, bool Count, bool Watertight>
 bool KdTree::traverse(const Ray& ray, Hit& hit, KdTraversalStats* stats) const {
     if (blocks_.empty() || !traceable(ray)) return false;
+    // The ray in the watertight test's form, prepared once (unused by the projection test).
+    const WatertightRay sheared = Watertight ? prepare_watertight(ray) : WatertightRay{};
     const Vec3 inv_dir{1.0f / ray.direction.x, 1.0f / ray.direction.y, 1.0f / ray.direction.z};
     const Interval range = kdpack::intersect(clip_bounds_, ray, inv_dir);
     if (range.empty()) return false;
@@ -104,9 +110,19 @@ bool KdTree::traverse(const Ray& ray, Hit& hit, KdTraversalStats* stats) const {
         if constexpr (Count) ++stats->leaves;
         const std::uint32_t end = node.first_block() + node.block_count();
         for (std::uint32_t b = node.first_block(); b < end; ++b) {
-            const Block& block = blocks_[b];
-            if constexpr (Count) stats->triangle_tests += block.count();
-            if (simd::intersect_block<AnyHit, xsimd::sse2>(ray, block, hit)) {
+            // The whole block at once (SSE2, which every x86-64 has: no dispatch needed),
+            // bit-identical to the scalar test lane by lane in storage order.
+            bool any;
+            if constexpr (Watertight) {
+                const WatertightBlock& block = watertight_blocks_[b];
+                if constexpr (Count) stats->triangle_tests += block.count();
+                any = simd::intersect_watertight_block<AnyHit, xsimd::sse2>(sheared, block, hit);
+            } else {
+                const Block& block = blocks_[b];
+                if constexpr (Count) stats->triangle_tests += block.count();
+                any = simd::intersect_block<AnyHit, xsimd::sse2>(ray, block, hit);
+            }
+            if (any) {
                 if constexpr (AnyHit) return true;
                 found = true;
             }

@@ -50,7 +50,7 @@ Box3 padded(const Box3& box) {
 
 } // namespace
 
-KdTree KdTree::build(const MeshView& mesh, const KdBuildOptions& options) {
+KdTree KdTree::build(const MeshView& mesh, const KdBuildOptions& options, bool watertight) {
     const auto start = std::chrono::steady_clock::now();
     validate(options);
     detail::require_build_memory(mesh.triangle_count(), options);
@@ -76,6 +76,10 @@ KdTree KdTree::build(const MeshView& mesh, const KdBuildOptions& options) {
     }
     detail::flatten_kd_tree<kBlockWidth>(built, tris, tree.bounds_, options, tree.nodes_,
                                          tree.blocks_, tree.report_);
+    tree.watertight_ = watertight;
+    if (watertight)
+        detail::make_watertight_blocks<kBlockWidth>(tree.blocks_, mesh, tree.watertight_blocks_,
+                                                    tree.report_);
     tree.clip_bounds_ = padded(tree.bounds_);
     tree.coordinate_scale_ = magnitude(tree.clip_bounds_);
     tree.report_.build_seconds =

@@ -139,7 +139,7 @@ Scene::Scene()
 
 Scene::Scene(const MeshView& mesh, const SceneOptions& options) : isa_(choose_isa(options)) {
     if (options.strict) reject_non_finite(mesh);
-    tree_ = KdTree::build(mesh, options.build);
+    tree_ = KdTree::build(mesh, options.build, options.watertight);
     tracer4_ = &detail::packet_tracer<4>(isa_);
     tracer8_ = &detail::packet_tracer<8>(isa_);
     tracer16_ = &detail::packet_tracer<16>(isa_);

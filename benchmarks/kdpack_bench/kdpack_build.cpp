@@ -35,6 +35,11 @@ KdpackEngine build_kdpack(const MeshView& mesh, int trace_threads, int reps,
             engine.traced = engine.builds.size() - 1;
         }
     }
+    progress.step("kdpack: watertight build");
+    SceneOptions watertight;
+    watertight.build.threads = trace_threads;
+    watertight.watertight = true;
+    engine.watertight = std::make_unique<Scene>(mesh, watertight);
     return engine;
 }
 

@@ -16,6 +16,9 @@ namespace kdpack::bench {
 
 struct KdpackEngine {
     std::unique_ptr<Scene> scene;
+    /// The same mesh in the watertight mode (SceneOptions::watertight), for the
+    /// *-watertight modes; built once, untimed, with the tracing threads.
+    std::unique_ptr<Scene> watertight;
     std::vector<BuildTiming> builds; ///< "threads=1", "threads=2"
     std::size_t traced = 0;          ///< index in `builds` of `scene`'s build
 };

@@ -9,9 +9,10 @@ namespace kdpack::bench {
 
 namespace {
 
+// `suffix` is appended to the mode's name.
 template <int W>
-TraceMode packet_mode(const Scene& scene, bool closest_hit) {
-    const std::string name = "packet" + std::to_string(W);
+TraceMode packet_mode(const Scene& scene, bool closest_hit, const std::string& suffix = "") {
+    const std::string name = "packet" + std::to_string(W) + suffix;
     if (closest_hit) {
         return {
             "kdpack", name,
@@ -29,16 +30,16 @@ TraceMode packet_mode(const Scene& scene, bool closest_hit) {
             }};
 }
 
-TraceMode single_mode(const Scene& scene, bool closest_hit) {
+TraceMode single_mode(const Scene& scene, bool closest_hit, const std::string& suffix = "") {
     if (closest_hit) {
         return {
-            "kdpack", "single",
+            "kdpack", "single" + suffix,
             [&scene](std::span<const Ray> rays, TraceResults& out, std::size_t b, std::size_t e) {
                 trace_single_closest(rays, out, b, e,
                                      [&](Ray& ray, Hit& hit) { return scene.intersect(ray, hit); });
             }};
     }
-    return {"kdpack", "single",
+    return {"kdpack", "single" + suffix,
             [&scene](std::span<const Ray> rays, TraceResults& out, std::size_t b, std::size_t e) {
                 trace_single_any(rays, out, b, e,
                                  [&](const Ray& ray) { return scene.occluded(ray); });
@@ -112,6 +113,11 @@ std::vector<TraceMode> kdpack_modes(const Scene& scene, bool closest_hit) {
     return {single_mode(scene, closest_hit),    packet_mode<4>(scene, closest_hit),
             packet_mode<8>(scene, closest_hit), packet_mode<16>(scene, closest_hit),
             stream_mode(scene, closest_hit),    group_mode(scene, closest_hit)};
+}
+
+std::vector<TraceMode> kdpack_watertight_modes(const Scene& watertight, bool closest_hit) {
+    return {single_mode(watertight, closest_hit, "-watertight"),
+            packet_mode<16>(watertight, closest_hit, "-watertight")};
 }
 
 } // namespace kdpack::bench

@@ -12,4 +12,8 @@ namespace kdpack::bench {
 /// scene must outlive the modes.
 std::vector<TraceMode> kdpack_modes(const Scene& scene, bool closest_hit);
 
+/// single-watertight and packet16-watertight: the single and packet16 modes on a scene built
+/// with SceneOptions::watertight (the cost of the watertight mode).
+std::vector<TraceMode> kdpack_watertight_modes(const Scene& watertight, bool closest_hit);
+
 } // namespace kdpack::bench

@@ -75,7 +75,8 @@ int run(const Options& options, const std::string& command) {
                                       : secondary_workload(name, scene, primary, primary_full_hits);
         const TraceResults reference =
             name == "primary" ? primary_hits : trace_reference(embree, workload, settings);
-        bench_workload(workload, reference, *kdpack.scene, embree, settings, progress, report);
+        bench_workload(workload, reference, *kdpack.scene, *kdpack.watertight, embree, settings,
+                       progress, report);
     }
 
     print_tables(std::cout, report);

@@ -31,10 +31,12 @@ std::vector<Hit> trace_reference_hits(const EmbreeEngine& embree, std::span<cons
 }
 
 void bench_workload(const Workload& workload, const TraceResults& reference, const Scene& kdpack,
-                    const EmbreeEngine& embree, const BenchSettings& settings,
-                    const Progress& progress, RunReport& report) {
+                    const Scene& kdpack_watertight, const EmbreeEngine& embree,
+                    const BenchSettings& settings, const Progress& progress, RunReport& report) {
     const bool closest = workload.closest_hit;
     std::vector<TraceMode> modes = kdpack_modes(kdpack, closest);
+    for (TraceMode& m : kdpack_watertight_modes(kdpack_watertight, closest))
+        modes.push_back(std::move(m));
     for (TraceMode& m : embree_modes(embree.fast_high(), closest, workload.coherent))
         modes.push_back(std::move(m));
     modes.push_back(

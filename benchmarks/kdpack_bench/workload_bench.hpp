@@ -35,9 +35,10 @@ std::vector<Hit> trace_reference_hits(const EmbreeEngine& embree, std::span<cons
 
 /// Traces `workload` with every kdpack and Embree mode. Each mode's first run is compared
 /// with `reference` (and is the mode's warm-up); then options.reps timed runs follow. Appends
-/// the timings and the workload's agreement to `report`.
+/// the timings and the workload's agreement to `report`. `kdpack_watertight` is the scene of
+/// the *-watertight modes.
 void bench_workload(const Workload& workload, const TraceResults& reference, const Scene& kdpack,
-                    const EmbreeEngine& embree, const BenchSettings& settings,
-                    const Progress& progress, RunReport& report);
+                    const Scene& kdpack_watertight, const EmbreeEngine& embree,
+                    const BenchSettings& settings, const Progress& progress, RunReport& report);
 
 } // namespace kdpack::bench

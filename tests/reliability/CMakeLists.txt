@@ -8,5 +8,7 @@ kdpack_add_test(watertight_gates_slow_test SOURCES watertight_gates_slow_test.cp
                 LIBS kdpack::kdpack LABELS "reliability;slow" TIMEOUT 1800)
 kdpack_add_test(kd_robustness_test SOURCES kd_robustness_test.cpp LIBS kdpack::kdpack
                 LABELS "reliability" TIMEOUT 300)
+kdpack_add_test(watertight_scene_test SOURCES watertight_scene_test.cpp LIBS kdpack::kdpack
+                LABELS "reliability" TIMEOUT 300)
 kdpack_add_test(memory_limit_test SOURCES memory_limit_test.cpp LIBS kdpack::kdpack kdpack::support
                 LABELS "reliability;fast")

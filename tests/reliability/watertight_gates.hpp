@@ -4,7 +4,8 @@
 //   gate 3  gates 1 and 2 on the mesh translated by 10^3, 10^5 and 10^6 (per axis).
 // Every ray must hit. Escapes are counted for the projection test (brute force over Wald's
 // precomputed triangles), for kdpack::Scene (kd-tree, single rays and streams) and for the
-// watertight test (brute force over the scalar reference); the watertight count must be 0.
+// watertight test (brute force over the scalar reference) and for the Scene in the watertight
+// mode (SceneOptions::watertight, every query form on every ISA); both counts must be 0.
 // The kd-tree must lose no hit of its own kernel: every ray for which brute force over the
 // same triangles reports a hit on (within 2 ulps of the coordinates of) its triangle must hit
 // through the Scene too. Hits the projection test reports far off their triangle (slivers,
@@ -29,6 +30,7 @@
 #include "kdpack/scene.hpp"
 #include "kdpack/triangle_accel.hpp"
 #include "kdpack/triangle_watertight.hpp"
+#include "scene_queries.hpp"
 
 namespace kdpack::test {
 
@@ -44,6 +46,9 @@ struct Escapes {
     /// Rays with an on-triangle projection hit that the Scene's single-ray / stream query
     /// misses: hits lost by the kd-tree.
     std::size_t lost = 0, stream_lost = 0;
+    /// Escapes of the watertight Scene: the most of any ISA (query_every_form checks that
+    /// every query form agrees with the single-ray one).
+    std::size_t watertight_scene = 0;
 };
 
 /// Euclidean distance, in double, from p to the triangle (a, b, c): Ericson, "Real-Time
@@ -169,6 +174,17 @@ inline Escapes count_escapes(const ClosedMesh& mesh, const std::vector<Ray>& ray
             found = intersect(t, w, wt) || found;
         e.watertight += found ? 0 : 1;
     }
+
+    SceneOptions tight;
+    tight.watertight = true;
+    for (Isa isa : every_isa()) {
+        const Scene watertight_scene = scene_for(view, isa, tight);
+        const std::vector<QueryResult> results = query_every_form(
+            watertight_scene, rays, mesh.name + " watertight, " + std::string(isa_name(isa)));
+        const auto escapes = static_cast<std::size_t>(std::count_if(
+            results.begin(), results.end(), [](const QueryResult& q) { return !q.hit; }));
+        e.watertight_scene = std::max(e.watertight_scene, escapes);
+    }
     return e;
 }
 
@@ -207,12 +223,13 @@ void run_gates(const ClosedMesh& mesh, Inside inside, std::size_t random, std::s
             }
             const Escapes e = count_escapes(moved, traced);
             std::printf("gate %d %-18s offset %-7g rays %6zu  escapes: projection %5zu (off %zu)  "
-                        "scene %5zu  stream %5zu  watertight %zu\n",
+                        "scene %5zu  stream %5zu  watertight %zu (scene %zu)\n",
                         gate, mesh.name.c_str(), offset, e.rays, e.projection, e.off, e.scene,
-                        e.stream, e.watertight);
+                        e.stream, e.watertight, e.watertight_scene);
             const std::string where =
                 mesh.name + " gate " + std::to_string(gate) + " offset " + std::to_string(offset);
             EXPECT_EQ(e.watertight, 0u) << where;
+            EXPECT_EQ(e.watertight_scene, 0u) << where << ": watertight Scene";
             EXPECT_EQ(e.lost, 0u) << where << ": hits lost by the kd-tree (single rays)";
             EXPECT_EQ(e.stream_lost, 0u) << where << ": hits lost by the kd-tree (streams)";
         }

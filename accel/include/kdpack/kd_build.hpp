@@ -68,9 +68,11 @@ struct KdBuildReport {
     /// SAH cost of the whole tree: sum over inner nodes of K_T * SA(node)/SA(root) plus sum
     /// over leaves of K_I * N(leaf) * SA(leaf)/SA(root).
     double sah_cost = 0.0;
-    std::size_t node_bytes = 0;      ///< bytes of the node array
-    std::size_t block_bytes = 0;     ///< bytes of the leaf blocks
-    std::size_t bytes = 0;           ///< node_bytes + block_bytes
+    std::size_t node_bytes = 0;  ///< bytes of the node array
+    std::size_t block_bytes = 0; ///< bytes of the leaf blocks
+    /// bytes of the watertight mode's leaf blocks (0 unless the tree was built with it)
+    std::size_t watertight_block_bytes = 0;
+    std::size_t bytes = 0;           ///< node_bytes + block_bytes + watertight_block_bytes
     double bytes_per_triangle = 0.0; ///< bytes / kept triangles (0 for an empty tree)
 };
 

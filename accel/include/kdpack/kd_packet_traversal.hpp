@@ -23,12 +23,18 @@
 // [d - s, tfar], with the same finite 1/D for D = 0, so a lane visits the cells the
 // single-ray traversal visits for its ray.
 //
+// Leaves run the projection test (intersect_block) on KdTree::blocks() or, in the
+// watertight mode, the watertight test (intersect_watertight_block) on
+// KdTree::watertight_blocks(): the Block type parameter, chosen once per register packet
+// (traverse_kd_tree).
+//
 // Include only from a translation unit compiled with the arch's flags (accel/src/isa/).
 #pragma once
 
 #include <bit>
 #include <cstdint>
 #include <span>
+#include <type_traits>
 
 #include "kdpack/kd_build.hpp"
 #include "kdpack/kd_node.hpp"
@@ -39,6 +45,7 @@
 #include "kdpack/simd/shims.hpp"
 #include "kdpack/simd/slab_kernels.hpp"
 #include "kdpack/simd/triangle_kernels.hpp"
+#include "kdpack/simd/triangle_watertight_kernels.hpp"
 
 namespace kdpack::simd {
 
@@ -61,8 +68,8 @@ struct PacketCounters {
 /// false): hits are updated where a closer hit is found and those lanes returned. AnyHit:
 /// returns the occluded lanes (hits.t bounds the distance: pass HitPacket::none()).
 /// `scale` is KdTree::coordinate_scale(). Count = true adds the work to `counters`.
-template <bool AnyHit, bool Count, class Arch>
-Mask<Arch> traverse_kd_packet(std::span<const KdNode> nodes, std::span<const KdTree::Block> blocks,
+template <bool AnyHit, bool Count, class Arch, class Block>
+Mask<Arch> traverse_kd_packet(std::span<const KdNode> nodes, std::span<const Block> blocks,
                               const Box3& bounds, float scale, const RayPacket<Arch>& rays,
                               std::uint32_t octant, HitPacket<Arch>& hits,
                               PacketCounters& counters) {
@@ -86,6 +93,15 @@ Mask<Arch> traverse_kd_packet(std::span<const KdNode> nodes, std::span<const KdT
                           xsimd::select(inv > F(0.0f), F(kParallelInverse), F(-kParallelInverse)));
         slack[a] = band * xsimd::abs(split_inv[a]);
     }
+    constexpr bool kWatertight = std::is_same_v<Block, KdTree::WatertightBlock>;
+    static_assert(kWatertight || std::is_same_v<Block, KdTree::Block>);
+    // The watertight test's form of the rays, prepared once per traversal.
+    [[maybe_unused]] const auto sheared = [&] {
+        if constexpr (kWatertight)
+            return prepare_watertight(rays);
+        else
+            return 0;
+    }();
 
     struct Entry {
         F tnear, tfar, floor;
@@ -135,14 +151,18 @@ Mask<Arch> traverse_kd_packet(std::span<const KdNode> nodes, std::span<const KdT
         count_visit(counters.leaves);
         const std::uint32_t end = node.first_block() + node.block_count();
         for (std::uint32_t b = node.first_block(); b < end; ++b) {
-            const KdTree::Block& block = blocks[b];
+            const Block& block = blocks[b];
             if constexpr (Count) {
                 const int real = block.count();
                 counters.triangle_tests += real;
                 counters.lane_triangle_tests +=
                     static_cast<std::uint64_t>(real) * std::popcount(to_bitmask(active));
             }
-            const Mask<Arch> hit = intersect_block<AnyHit>(rays, active, block, hits);
+            Mask<Arch> hit;
+            if constexpr (kWatertight)
+                hit = intersect_watertight_block<AnyHit>(sheared, active, block, hits);
+            else
+                hit = intersect_block<AnyHit>(rays, active, block, hits);
             found = found | hit;
             if constexpr (AnyHit) {
                 alive = and_not(alive, hit);
@@ -166,6 +186,19 @@ Mask<Arch> traverse_kd_packet(std::span<const KdNode> nodes, std::span<const KdT
             active = alive & (tnear <= tfar) & (tnear <= hits.t);
         } while (xsimd::none(active));
     }
+}
+
+/// traverse_kd_packet from the root over the leaf blocks of the tree's mode: the watertight
+/// blocks in the watertight mode, the projection blocks otherwise.
+template <bool AnyHit, bool Count, class Arch>
+Mask<Arch> traverse_kd_tree(const KdTree& tree, const RayPacket<Arch>& rays, std::uint32_t octant,
+                            HitPacket<Arch>& hits, PacketCounters& counters) {
+    if (tree.watertight())
+        return traverse_kd_packet<AnyHit, Count>(tree.nodes(), tree.watertight_blocks(),
+                                                 tree.clip_bounds(), tree.coordinate_scale(), rays,
+                                                 octant, hits, counters);
+    return traverse_kd_packet<AnyHit, Count>(tree.nodes(), tree.blocks(), tree.clip_bounds(),
+                                             tree.coordinate_scale(), rays, octant, hits, counters);
 }
 
 /// Traces lanes `valid` of a W-wide memory packet with register packets of Arch's width:
@@ -208,9 +241,7 @@ std::uint32_t trace_memory_packet(const KdTree& tree, kdpack::RayPacket<W>& rays
             remaining &= ~group;
             r.active = from_bitmask<Arch>(group);
             PacketCounters counters;
-            found = found | traverse_kd_packet<AnyHit, Count>(
-                                tree.nodes(), tree.blocks(), tree.clip_bounds(),
-                                tree.coordinate_scale(), r, octant, h, counters);
+            found = found | traverse_kd_tree<AnyHit, Count>(tree, r, octant, h, counters);
             if constexpr (Count) {
                 stats->packets += counters.inner_steps + counters.leaves > 0 ? 1 : 0;
                 stats->inner_steps += counters.inner_steps;

@@ -19,6 +19,7 @@
 #include "kdpack/ray.hpp"
 #include "kdpack/simd/aligned_vector.hpp"
 #include "kdpack/triangle_accel.hpp"
+#include "kdpack/triangle_watertight.hpp"
 
 namespace kdpack {
 
@@ -54,6 +55,9 @@ class KdTree {
     /// triangles of up to three projection axes, so wider blocks would be mostly padding.
     static constexpr int kBlockWidth = 4;
     using Block = TriangleBlock<kBlockWidth>;
+    /// A leaf block of the watertight mode: the triangles of the Block of the same index, in
+    /// the same lanes, as vertices for the watertight test (triangle_watertight.hpp).
+    using WatertightBlock = kdpack::WatertightBlock<kBlockWidth>;
 #ifdef KDPACK_STATS
     static constexpr bool kStatsEnabled = true;
 #else
@@ -68,7 +72,10 @@ class KdTree {
     /// without valid triangles gives an empty tree. Throws kdpack::Error: invalid_mesh for an
     /// index out of range or a buffer length not a multiple of 3, invalid_argument for
     /// options out of their documented range or a mesh too large for 30-bit node fields.
-    static KdTree build(const MeshView& mesh, const KdBuildOptions& options = {});
+    /// `watertight`: also keep the leaf triangles as WatertightBlocks, and answer every query
+    /// with the watertight test (Woop, Benthin & Wald 2013) instead of the projection test.
+    static KdTree build(const MeshView& mesh, const KdBuildOptions& options = {},
+                        bool watertight = false);
 
     /// Closest hit within [ray.tmin, ray.tmax]. On a hit sets `hit` and ray.tmax = hit.t and
     /// returns true; on a miss leaves both unchanged. Rays with a NaN/Inf origin or
@@ -109,13 +116,29 @@ class KdTree {
     std::span<const Block> blocks() const {
         return blocks_;
     }
+    /// Whether queries use the watertight test (built with watertight = true).
+    bool watertight() const {
+        return watertight_;
+    }
+    /// The watertight mode's leaf blocks (index for index the triangles of blocks()); empty
+    /// unless watertight().
+    std::span<const WatertightBlock> watertight_blocks() const {
+        return watertight_blocks_;
+    }
 
   private:
-    template <bool AnyHit, bool Count>
+    template <bool AnyHit, bool Count, bool Watertight>
     bool traverse(const Ray& ray, Hit& hit, KdTraversalStats* stats) const;
+    template <bool AnyHit, bool Count>
+    bool traverse(const Ray& ray, Hit& hit, KdTraversalStats* stats) const {
+        return watertight_ ? traverse<AnyHit, Count, true>(ray, hit, stats)
+                           : traverse<AnyHit, Count, false>(ray, hit, stats);
+    }
 
     AlignedVector<KdNode> nodes_;
     TriangleBlockVector<kBlockWidth> blocks_;
+    WatertightBlockVector<kBlockWidth> watertight_blocks_;
+    bool watertight_ = false;
     Box3 bounds_;
     Box3 clip_bounds_;
     float coordinate_scale_ = 0.0f;

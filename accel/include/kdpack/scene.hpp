@@ -37,6 +37,12 @@ struct SceneOptions {
     /// report().triangles.non_finite. true: such a triangle is an error (invalid_mesh).
     /// Zero-area triangles can never be hit and are always skipped and counted (zero_area).
     bool strict = false;
+    /// false: the fast projection test with precomputed terms (Wald 2004), which may let a ray
+    /// through a shared edge or vertex of a closed mesh escape (docs/robustness.md). true: the
+    /// watertight test (Woop, Benthin & Wald 2013) for every query form: no ray escapes
+    /// between triangles that share an edge. Costs a second copy of the leaf triangles
+    /// (report().bytes includes it) and trace time (docs/robustness.md, "Watertight mode").
+    bool watertight = false;
 };
 
 /// Work counters of packet traversal, summed over the calls that take them. They count only
@@ -161,6 +167,8 @@ class Scene {
 
     /// The ISA the packet and stream queries run.
     Isa isa() const { return isa_; }
+    /// Whether queries use the watertight test (SceneOptions::watertight).
+    bool watertight() const { return tree_.watertight(); }
     /// Rays per packet of the stream queries: isa_width(isa()).
     int stream_width() const { return isa_width(isa_); }
     /// Statistics of the build (triangles kept and skipped, nodes, bytes, time).

@@ -1,0 +1,164 @@
+// The watertight mode (SceneOptions::watertight) through the Scene: every query form on every
+// ISA (query_every_form) must give exactly the closest hit of brute force over the scalar
+// watertight reference (kdpack/triangle_watertight.hpp), and the tree's watertight leaf
+// blocks must hold the projection blocks' triangles lane for lane.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "kdpack/scene.hpp"
+#include "kdpack/triangle_accel.hpp"
+#include "kdpack/triangle_watertight.hpp"
+#include "scene_queries.hpp"
+
+using namespace kdpack;
+using namespace kdpack::test;
+
+namespace {
+
+struct Soup {
+    std::vector<float> positions;
+    std::vector<std::uint32_t> indices;
+    MeshView view() const { return {positions, indices}; }
+    void add(Point3 a, Point3 b, Point3 c) {
+        for (Point3 p : {a, b, c}) {
+            indices.push_back(static_cast<std::uint32_t>(positions.size() / 3));
+            positions.insert(positions.end(), {p.x, p.y, p.z});
+        }
+    }
+};
+
+// `n` random triangles of random size (down to slivers) in the cube [offset, offset + 4]^3.
+Soup random_soup(std::size_t n, float offset, std::uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> pos(0.0f, 4.0f), size(-1.0f, 1.0f);
+    std::uniform_int_distribution<int> scale(0, 3);
+    Soup s;
+    for (std::size_t i = 0; i < n; ++i) {
+        const Point3 a{offset + pos(rng), offset + pos(rng), offset + pos(rng)};
+        const float r = scale(rng) == 0 ? 0.02f : 0.6f; // a quarter are small
+        const auto near_a = [&] { return a + Vec3{r * size(rng), r * size(rng), r * size(rng)}; };
+        s.add(a, near_a(), near_a());
+    }
+    return s;
+}
+
+// Random rays through the soup's cube: origins around it, directions at random, some aimed at
+// vertices (shared by no other triangle here, but on the tree's split planes).
+std::vector<Ray> random_rays(const Soup& soup, std::size_t n, float offset, std::uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> pos(-1.0f, 5.0f), dir(-1.0f, 1.0f);
+    std::vector<Ray> rays;
+    for (std::size_t i = 0; i < n; ++i) {
+        const Point3 origin{offset + pos(rng), offset + pos(rng), offset + pos(rng)};
+        if (i % 4 == 3) {
+            const std::size_t v =
+                std::uniform_int_distribution<std::size_t>(0, soup.positions.size() / 3 - 1)(rng);
+            rays.push_back(Ray::half_line(origin, soup.view().vertex(v) - origin));
+        } else {
+            rays.push_back(Ray::half_line(origin, {dir(rng), dir(rng), dir(rng)}));
+        }
+    }
+    return rays;
+}
+
+// The closest hit of the scalar watertight reference over the triangles the Scene keeps.
+Hit brute_force(const std::vector<WatertightTriangle>& tris, const Ray& ray) {
+    const WatertightRay w = prepare_watertight(ray);
+    Hit hit;
+    for (const WatertightTriangle& t : tris)
+        intersect(t, w, hit);
+    return hit;
+}
+
+std::vector<WatertightTriangle> kept_triangles(const Soup& soup) {
+    std::vector<WatertightTriangle> out;
+    const MeshView view = soup.view();
+    for (const PrecomputedTriangle& t : precompute_mesh(view, nullptr))
+        out.push_back(
+            {view.corner(t.prim, 0), view.corner(t.prim, 1), view.corner(t.prim, 2), t.prim});
+    return out;
+}
+
+void expect_reference_hits(const Soup& soup, const std::vector<Ray>& rays,
+                           const std::string& label) {
+    const std::vector<WatertightTriangle> tris = kept_triangles(soup);
+    SceneOptions options;
+    options.watertight = true;
+    for (Isa isa : every_isa()) {
+        const Scene scene = scene_for(soup.view(), isa, options);
+        ASSERT_TRUE(scene.watertight());
+        const std::string where = label + ", " + std::string(isa_name(isa));
+        const std::vector<QueryResult> results = query_every_form(scene, rays, where);
+        std::size_t hits = 0;
+        for (std::size_t r = 0; r < rays.size(); ++r) {
+            const Hit expected = brute_force(tris, rays[r]);
+            hits += expected.valid() ? 1 : 0;
+            ASSERT_EQ(results[r].hit, expected.valid()) << where << " ray " << r;
+            if (!expected.valid()) continue;
+            const Hit& got = results[r].closest;
+            EXPECT_TRUE(same_bits(got.t, expected.t))
+                << where << " ray " << r << ": t " << got.t << " vs " << expected.t;
+            // Of triangles hit at the same t either may be reported: the reported one must be
+            // hit there by the reference, with the same barycentrics.
+            Hit check;
+            const auto tri =
+                std::find_if(tris.begin(), tris.end(),
+                             [&](const WatertightTriangle& t) { return t.prim == got.prim; });
+            ASSERT_NE(tri, tris.end()) << where << " ray " << r;
+            ASSERT_TRUE(intersect(*tri, prepare_watertight(rays[r]), check))
+                << where << " ray " << r;
+            EXPECT_TRUE(same_bits(check.t, got.t) && same_bits(check.u, got.u) &&
+                        same_bits(check.v, got.v))
+                << where << " ray " << r << ": prim " << got.prim;
+        }
+        EXPECT_GT(hits, rays.size() / 4) << where << ": too few hits to mean anything";
+    }
+}
+
+TEST(WatertightScene, RandomSoupsMatchTheScalarReference) {
+    for (float offset : {0.0f, 1e3f, 1e5f}) {
+        const Soup soup = random_soup(400, offset, 11);
+        expect_reference_hits(soup, random_rays(soup, 1500, offset, 12),
+                              "offset " + std::to_string(offset));
+    }
+}
+
+TEST(WatertightScene, LeafBlocksMirrorTheProjectionBlocks) {
+    const Soup soup = random_soup(300, 0.0f, 5);
+    SceneOptions options;
+    options.watertight = true;
+    const Scene fast(soup.view());
+    const Scene tight(soup.view(), options);
+    EXPECT_FALSE(fast.watertight());
+    EXPECT_TRUE(fast.tree().watertight_blocks().empty());
+    EXPECT_EQ(fast.report().watertight_block_bytes, 0u);
+
+    const auto blocks = tight.tree().blocks();
+    const auto wblocks = tight.tree().watertight_blocks();
+    ASSERT_EQ(wblocks.size(), blocks.size());
+    const MeshView view = soup.view();
+    for (std::size_t b = 0; b < blocks.size(); ++b) {
+        ASSERT_EQ(wblocks[b].valid_mask, blocks[b].valid_mask) << "block " << b;
+        for (int lane = 0; lane < KdTree::kBlockWidth; ++lane) {
+            if (!((blocks[b].valid_mask >> lane) & 1u)) continue;
+            const WatertightTriangle t = wblocks[b].lane(lane);
+            ASSERT_EQ(t.prim, blocks[b].prim[lane]) << "block " << b << " lane " << lane;
+            EXPECT_EQ(t.a, view.corner(t.prim, 0));
+            EXPECT_EQ(t.b, view.corner(t.prim, 1));
+            EXPECT_EQ(t.c, view.corner(t.prim, 2));
+        }
+    }
+    // Same tree, plus the watertight blocks in the byte count.
+    const KdBuildReport& r = tight.report();
+    EXPECT_EQ(r.nodes, fast.report().nodes);
+    EXPECT_EQ(r.watertight_block_bytes, wblocks.size() * sizeof(KdTree::WatertightBlock));
+    EXPECT_EQ(r.bytes, fast.report().bytes + r.watertight_block_bytes);
+    EXPECT_EQ(r.bytes, r.node_bytes + r.block_bytes + r.watertight_block_bytes);
+}
+
+} // namespace
