@@ -54,13 +54,16 @@ bool KdTree::traverse(const Ray& ray, Hit& hit, KdTraversalStats* stats) const {
     // The ray in the watertight test's form, prepared once (unused by the projection test).
     const WatertightRay sheared = Watertight ? prepare_watertight(ray) : WatertightRay{};
     const Vec3 inv_dir{1.0f / ray.direction.x, 1.0f / ray.direction.y, 1.0f / ray.direction.z};
-    const Interval range = kdpack::intersect(clip_bounds_, ray, inv_dir);
-    if (range.empty()) return false;
-    // Per axis: the split distances' 1/D (finite, see above) and the band in t.
     const float band =
         kSplitBand * (coordinate_scale_ +
                       std::fmax(std::fabs(ray.origin.x),
                                 std::fmax(std::fabs(ray.origin.y), std::fabs(ray.origin.z))));
+    // The scene box is grown by the band as well: seen from an origin much farther out than
+    // the scene is wide (a tiny scene), the slab distances round by more than the box's width
+    // and the exact box's interval can come out empty.
+    const Interval range = kdpack::intersect(clip_bounds_.grown(band), ray, inv_dir);
+    if (range.empty()) return false;
+    // Per axis: the split distances' 1/D (finite, see above) and the band in t.
     float split_inv[3], slack[3];
     for (int axis = 0; axis < 3; ++axis) {
         const float inv = inv_dir[axis];

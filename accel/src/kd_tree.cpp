@@ -40,12 +40,7 @@ Box3 padded(const Box3& box) {
     const float scale = magnitude(box);
     const float pad =
         16.0f * std::numeric_limits<float>::epsilon() * scale + std::numeric_limits<float>::min();
-    Box3 out = box;
-    for (int axis = 0; axis < 3; ++axis) {
-        out.lo[axis] -= pad;
-        out.hi[axis] += pad;
-    }
-    return out;
+    return box.grown(pad);
 }
 
 } // namespace

@@ -167,3 +167,26 @@ TEST_F(KdRobustness, RaysThroughLatticeVerticesAndEdges) {
 }
 
 } // namespace
+
+// Regression (fuzz finding tests/fuzz/findings/scene_build_tiny_triangle_far_eye): a triangle
+// of denormal-to-1e-36 coordinates seen from an eye ~7 units away. The scene box is far
+// narrower than one ulp of the eye's coordinates, so the slab distances to its faces round
+// past each other and the exact box's interval came out empty: the Scene missed what brute
+// force hits. Both traversals now grow the box by the ray's split band.
+TEST(KdRobustnessTinyScene, RaysFromAfarKeepTheirHits) {
+    Soup soup;
+    const Point3 a{3.6734198e-40f, 2.9651476e-42f, 1.5050008e-36f};
+    const Point3 b{2.4250311e-38f, 4.1143023e-38f, 2.3694385e-38f};
+    const Point3 c{1.1709026e-38f, 0.0f, 0.0f};
+    soup.add(a, b, c);
+    const std::vector<PrecomputedTriangle> tris = precompute_mesh(soup.view(), nullptr);
+    ASSERT_EQ(tris.size(), 1u) << "the triangle must be kept for the finding to mean anything";
+    const Point3 eye{0.3f, -7.1f, 2.9f};
+    const Point3 centroid = affine(a, b, c, 1.0f / 3, 1.0f / 3);
+    std::vector<Ray> rays;
+    for (const Point3& p : {a, b, c, centroid})
+        rays.push_back(Ray::half_line(eye, p - eye));
+    for (Isa isa : every_isa())
+        expect_no_lost_hit(scene_for(soup.view(), isa), tris, rays,
+                           "tiny scene, " + std::string(isa_name(isa)));
+}

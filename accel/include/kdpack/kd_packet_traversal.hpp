@@ -32,6 +32,7 @@
 #pragma once
 
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <span>
 #include <type_traits>
@@ -76,15 +77,25 @@ Mask<Arch> traverse_kd_packet(std::span<const KdNode> nodes, std::span<const Blo
     using F = Floats<Arch>;
     const F inf(kInfinity);
     F tnear, tfar;
+    // The scene box grown by the widest split band of the active lanes (kd_traverse.cpp grows
+    // it by the ray's own band; a wider box only adds empty space around the scene). Lanes
+    // with a NaN/Inf origin are left out: intersect_box rejects them anyway.
+    float largest_origin = 0.0f;
+    for (int a = 0; a < 3; ++a) {
+        const F o = xsimd::abs(rays.org[a]);
+        largest_origin = std::fmax(largest_origin,
+                                   reduce_max(xsimd::select(rays.active & (o < inf), o, F(0.0f))));
+    }
+    const float box_pad = kSplitBand * (scale + largest_origin);
     // `alive`: lanes still searching; `active`: alive lanes whose ray crosses the current cell.
-    Mask<Arch> alive = intersect_box(rays, rays.active, bounds, tnear, tfar);
+    Mask<Arch> alive = intersect_box(rays, rays.active, bounds.grown(box_pad), tnear, tfar);
     Mask<Arch> found(false);
     if (xsimd::none(alive)) return found;
-    // Per axis: the split distances' finite 1/D and the band in t (as kd_traverse.cpp).
     const F band =
         F(kSplitBand) *
         (F(scale) + xsimd::max(xsimd::abs(rays.org[0]),
                                xsimd::max(xsimd::abs(rays.org[1]), xsimd::abs(rays.org[2]))));
+    // Per axis: the split distances' finite 1/D and the band in t (as kd_traverse.cpp).
     F split_inv[3], slack[3];
     for (int a = 0; a < 3; ++a) {
         const F inv = rays.inv_dir[a];

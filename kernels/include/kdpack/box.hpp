@@ -25,6 +25,11 @@ struct Box3 {
         lo = min(lo, p);
         hi = max(hi, p);
     }
+    /// This box grown by `pad` on every side (an empty box stays empty).
+    constexpr Box3 grown(float pad) const {
+        if (empty()) return *this;
+        return {lo - Vec3{pad, pad, pad}, hi + Vec3{pad, pad, pad}};
+    }
     constexpr void extend(const Box3& b) {
         lo = min(lo, b.lo);
         hi = max(hi, b.hi);
