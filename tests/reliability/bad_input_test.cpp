@@ -24,19 +24,6 @@ namespace {
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-struct Soup {
-    std::vector<float> positions;
-    std::vector<std::uint32_t> indices;
-
-    MeshView view() const { return {positions, indices}; }
-    void add(Point3 a, Point3 b, Point3 c) {
-        for (Point3 p : {a, b, c}) {
-            indices.push_back(static_cast<std::uint32_t>(positions.size() / 3));
-            positions.insert(positions.end(), {p.x, p.y, p.z});
-        }
-    }
-};
-
 // A unit square in z = 0 made of two triangles, scaled and moved.
 Soup square(float scale = 1.0f, Vec3 offset = {}) {
     Soup s;

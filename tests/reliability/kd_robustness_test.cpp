@@ -20,18 +20,6 @@ using namespace kdpack::test;
 
 namespace {
 
-struct Soup {
-    std::vector<float> positions;
-    std::vector<std::uint32_t> indices;
-    MeshView view() const { return {positions, indices}; }
-    void add(Point3 a, Point3 b, Point3 c) {
-        for (Point3 p : {a, b, c}) {
-            indices.push_back(static_cast<std::uint32_t>(positions.size() / 3));
-            positions.insert(positions.end(), {p.x, p.y, p.z});
-        }
-    }
-};
-
 // The faces of a 3 x 3 x 3 lattice of unit cubes (every triangle in an axis plane x, y or
 // z = integer, where the SAH puts its splits) and a few random triangles across them.
 Soup lattice() {

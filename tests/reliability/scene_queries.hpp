@@ -18,6 +18,20 @@
 
 namespace kdpack::test {
 
+/// A triangle soup built triangle by triangle (three fresh vertices each), viewed as a mesh.
+struct Soup {
+    std::vector<float> positions;
+    std::vector<std::uint32_t> indices;
+
+    MeshView view() const { return {positions, indices}; }
+    void add(Point3 a, Point3 b, Point3 c) {
+        for (Point3 p : {a, b, c}) {
+            indices.push_back(static_cast<std::uint32_t>(positions.size() / 3));
+            positions.insert(positions.end(), {p.x, p.y, p.z});
+        }
+    }
+};
+
 /// What the single-ray queries said about one ray.
 struct QueryResult {
     bool hit = false;

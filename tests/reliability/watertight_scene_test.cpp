@@ -20,18 +20,6 @@ using namespace kdpack::test;
 
 namespace {
 
-struct Soup {
-    std::vector<float> positions;
-    std::vector<std::uint32_t> indices;
-    MeshView view() const { return {positions, indices}; }
-    void add(Point3 a, Point3 b, Point3 c) {
-        for (Point3 p : {a, b, c}) {
-            indices.push_back(static_cast<std::uint32_t>(positions.size() / 3));
-            positions.insert(positions.end(), {p.x, p.y, p.z});
-        }
-    }
-};
-
 // `n` random triangles of random size (down to slivers) in the cube [offset, offset + 4]^3.
 Soup random_soup(std::size_t n, float offset, std::uint32_t seed) {
     std::mt19937 rng(seed);
