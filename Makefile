@@ -32,11 +32,12 @@ clean:
 
 # AddressSanitizer + UndefinedBehaviorSanitizer build (its own directory, no benchmarks or
 # examples) running every test except the ones that cannot mean anything under the
-# sanitizers: the objdump code checks (instrumentation adds calls to every loop) and the
+# sanitizers: the objdump code checks (instrumentation adds calls to every loop), the gates test
+# (ASan makes it exceed its timeout; the watertight scene test covers its kernels) and the
 # package consumer (a second, uninstrumented build). docs/robustness.md has the timing.
 ASAN_BUILD ?= build-asan
 SANITIZE_FLAGS = -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
-SANITIZE_EXCLUDE ?= ^(vectorization_code_.*|package_consumer)$$
+SANITIZE_EXCLUDE ?= ^(vectorization_code_.*|package_consumer|watertight_gates_test)$$
 
 sanitize: deps
 	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
