@@ -24,29 +24,10 @@ namespace kdpack {
 namespace {
 
 using test::BruteForce;
+using test::camera_rays;
 using test::runnable_isas;
 using test::same_closest_hit;
 using test::TestMesh;
-
-/// Pinhole camera rays in 16 x 16 pixel tiles, tile by tile (row-major inside a tile), so
-/// that runs of 256 rays are the coherent tiles a renderer traces as one group.
-std::vector<Ray> camera_tiles(Point3 eye, Point3 target, int tiles) {
-    const Vec3 forward = normalize(target - eye);
-    const Vec3 up_hint = std::fabs(forward.y) < 0.9f ? Vec3{0, 1, 0} : Vec3{1, 0, 0};
-    const Vec3 right = normalize(cross(forward, up_hint));
-    const Vec3 up = cross(right, forward);
-    const int size = 16 * tiles;
-    std::vector<Ray> rays;
-    for (int ty = 0; ty < tiles; ++ty)
-        for (int tx = 0; tx < tiles; ++tx)
-            for (int y = 16 * ty; y < 16 * (ty + 1); ++y)
-                for (int x = 16 * tx; x < 16 * (tx + 1); ++x) {
-                    const float sx = (2.0f * (x + 0.5f) / size - 1.0f) * 0.6f;
-                    const float sy = (2.0f * (y + 0.5f) / size - 1.0f) * 0.6f;
-                    rays.push_back(Ray::half_line(eye, forward + sx * right + sy * up));
-                }
-    return rays;
-}
 
 /// Rays lying exactly in split planes of the tree (zero direction along the split axis),
 /// eight at a time in one plane from nearby origins, so that whole packets share the plane.
@@ -206,9 +187,9 @@ void check_width(const std::string& name, const Scene& scene, const BruteForce& 
     const Point3 center = box.center();
     const float radius = length(box.diagonal());
     const std::vector<Ray> outside =
-        camera_tiles(center + Vec3{0.4f, 0.5f, 1.1f} * radius, center, 4);
-    const std::vector<Ray> inside =
-        camera_tiles(center + Vec3{0.01f, -0.02f, 0.03f} * radius, center + Vec3{1, 0.2f, 0.1f}, 4);
+        camera_rays(center + Vec3{0.4f, 0.5f, 1.1f} * radius, center, 16, 16, 4);
+    const std::vector<Ray> inside = camera_rays(center + Vec3{0.01f, -0.02f, 0.03f} * radius,
+                                                center + Vec3{1, 0.2f, 0.1f}, 16, 16, 4);
     const std::vector<Ray> mixed = test::random_rays(box, 2048, 91);
     const std::vector<Ray> planes = split_plane_rays(scene, 512, 92);
     const std::size_t tile = 256 / W;

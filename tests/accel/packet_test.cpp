@@ -22,29 +22,10 @@ namespace kdpack {
 namespace {
 
 using test::BruteForce;
+using test::camera_rays;
 using test::hits_at;
 using test::runnable_isas;
 using test::TestMesh;
-
-/// Pinhole camera rays in tiles of tile_w x tile_h pixels, tile by tile, so that consecutive
-/// runs of tile_w * tile_h rays are the coherent packets a renderer would trace.
-std::vector<Ray> camera_rays(Point3 eye, Point3 target, int tile_w, int tile_h, int tiles) {
-    const Vec3 forward = normalize(target - eye);
-    const Vec3 up_hint = std::fabs(forward.y) < 0.9f ? Vec3{0, 1, 0} : Vec3{1, 0, 0};
-    const Vec3 right = normalize(cross(forward, up_hint));
-    const Vec3 up = cross(right, forward);
-    const int width = tile_w * tiles, height = tile_h * tiles;
-    std::vector<Ray> rays;
-    for (int ty = 0; ty < tiles; ++ty)
-        for (int tx = 0; tx < tiles; ++tx)
-            for (int y = ty * tile_h; y < (ty + 1) * tile_h; ++y)
-                for (int x = tx * tile_w; x < (tx + 1) * tile_w; ++x) {
-                    const float sx = (2.0f * (x + 0.5f) / width - 1.0f) * 0.6f;
-                    const float sy = (2.0f * (y + 0.5f) / height - 1.0f) * 0.6f;
-                    rays.push_back(Ray::half_line(eye, forward + sx * right + sy * up));
-                }
-    return rays;
-}
 
 /// Rays lying exactly in split planes of the tree (zero direction along the split axis).
 std::vector<Ray> split_plane_rays(const Scene& scene, std::size_t count, std::uint32_t seed) {
