@@ -3,8 +3,9 @@
 // constants can be compared by measurement. With --scaling it builds growing procedural
 // scenes and prints time / (N log2 N), which stays flat for an O(N log N) build.
 //
-//   kdpack-build-stats [--kt X] [--ki X] [--bonus X] [--max-depth N] [--threads N]
-//                      [--rays N] [--scaling MAX | --soup N] [--shared] [mesh files...]
+//   kdpack-build-stats [--kt X] [--ki X] [--bonus X] [--max-depth N] [--max-refs R]
+//                      [--threads N] [--rays N] [--scaling MAX | --soup N] [--shared]
+//                      [mesh files...]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -36,8 +37,8 @@ struct Options {
     std::fprintf(stderr,
                  "kdpack-build-stats: %s\n"
                  "usage: kdpack-build-stats [--kt X] [--ki X] [--bonus X] [--max-depth N]\n"
-                 "       [--threads N] [--rays N] [--scaling MAX | --soup N] [--shared] "
-                 "[mesh files...]\n",
+                 "       [--max-refs R] [--threads N] [--rays N] [--scaling MAX | --soup N]\n"
+                 "       [--shared] [mesh files...]\n",
                  why);
     std::exit(2);
 }
@@ -58,6 +59,8 @@ Options parse(int argc, char** argv) {
             o.build.empty_bonus = std::strtof(value(), nullptr);
         else if (arg == "--max-depth")
             o.build.max_depth = std::atoi(value());
+        else if (arg == "--max-refs")
+            o.build.max_references_per_triangle = std::strtof(value(), nullptr);
         else if (arg == "--threads")
             o.build.threads = std::atoi(value());
         else if (arg == "--rays")

@@ -62,6 +62,9 @@ struct NodeTask {
     std::vector<std::uint8_t> flat;
     EventLists events;
     int depth = 0;
+    /// Product of (N_L + N_R) / N over the splits above: how many references the tree holds
+    /// per triangle of this voxel (KdBuildOptions::max_references_per_triangle).
+    double duplication = 1.0;
 };
 
 /// Buffers reused from node to node by one serial build. `spare` holds the emptied tasks of
@@ -160,6 +163,11 @@ class Builder {
         const float area = task.voxel.surface_area();
         if (n == 0 || task.depth >= depth_limit_ || !(area > 0.0f)) return best;
         const float inv_area = 1.0f / area;
+        // The reference budget: splits whose children hold more triangles than this in all
+        // are not candidates (a split that duplicates nothing always is).
+        const double max_children =
+            static_cast<double>(n) *
+            (static_cast<double>(options_.max_references_per_triangle) / task.duplication);
         const Vec3 extent = task.voxel.diagonal();
         for (int k = 0; k < 3; ++k) {
             const float lo = task.voxel.lo[k], hi = task.voxel.hi[k];
@@ -178,7 +186,8 @@ class Builder {
                 right -= planars + ends;
                 // Planes on the voxel boundary would cut off an empty child of zero volume,
                 // which the empty bonus would make attractive forever.
-                if (lo < p && p < hi) {
+                if (lo < p && p < hi &&
+                    static_cast<double>(left + planars + right) <= max_children) {
                     const float p_below = 2.0f * (cap + (p - lo) * side) * inv_area;
                     const float p_above = 2.0f * (cap + (hi - p) * side) * inv_area;
                     const float cost_left = cost(p_below, p_above, left + planars, right);
@@ -300,6 +309,10 @@ class Builder {
                 fresh.clear();
             }
         }
+        const double growth = static_cast<double>(child[0].tris.size() + child[1].tris.size()) /
+                              static_cast<double>(n);
+        for (NodeTask& c : child)
+            c.duplication = task.duplication * growth;
         scratch.recycle(std::move(task));
         return {std::move(child[0]), std::move(child[1])};
     }

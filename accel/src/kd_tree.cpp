@@ -21,6 +21,8 @@ void validate(const KdBuildOptions& o) {
     if (!(o.empty_bonus > 0.0f && o.empty_bonus <= 1.0f))
         fail("KdBuildOptions::empty_bonus must lie in (0, 1]");
     if (o.max_depth < 0) fail("KdBuildOptions::max_depth must be >= 0 (0 = automatic)");
+    if (!(o.max_references_per_triangle >= 1.0f))
+        fail("KdBuildOptions::max_references_per_triangle must be >= 1 (+infinity = no limit)");
     if (o.threads < 0) fail("KdBuildOptions::threads must be >= 0 (0 = automatic)");
 }
 

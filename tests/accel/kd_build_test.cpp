@@ -199,6 +199,49 @@ TEST(KdBuild, OptionsChangeTheTree) {
     EXPECT_EQ(KdTree::build(mesh.view(), deep).report().max_depth_limit, kKdMaxDepth);
 }
 
+TEST(KdBuild, TheReferenceBudgetBoundsDuplication) {
+    // Around a vertex shared by many triangles every voxel holds a piece of all of them, and
+    // the SAH keeps cutting: unbounded, a 1024-triangle fan gets over 200 references per
+    // triangle (docs/robustness.md, "High-valence vertices"). The budget R must bound the
+    // whole tree's references by R * N, keep exact coverage and find the brute-force hits.
+    const TestMesh fan = test::disc_fan(1024);
+    const test::BruteForce reference(fan.view());
+    std::vector<Ray> rays = test::random_rays(test::mesh_bounds(fan.view()), 3000, 5);
+    for (int i = 0; i < 1000; ++i) // straight down onto the disc, densest near the centre
+        rays.push_back(Ray::half_line(
+            {0.001f * i * std::cos(0.37f * i), 0.001f * i * std::sin(0.37f * i), 1.0f},
+            {0.0f, 0.0f, -1.0f}));
+    KdBuildOptions unbounded;
+    unbounded.max_references_per_triangle = kInfinity;
+    const KdTree blown_up = KdTree::build(fan.view(), unbounded);
+    EXPECT_GT(blown_up.report().references, 100u * fan.triangle_count());
+    for (float budget : {KdBuildOptions{}.max_references_per_triangle, 8.0f, 1.0f}) {
+        SCOPED_TRACE(budget);
+        KdBuildOptions options;
+        options.max_references_per_triangle = budget;
+        const KdTree tree = KdTree::build(fan.view(), options);
+        EXPECT_LE(static_cast<double>(tree.report().references),
+                  static_cast<double>(budget) * static_cast<double>(fan.triangle_count()));
+        expect_exact_coverage(fan, tree, test::check_structure(tree));
+        EXPECT_GT(test::expect_matches_brute_force(tree, reference, rays, fan.name), 1000u);
+    }
+    // A budget of 1 still allows the splits that duplicate nothing: small triangles in the
+    // cells of a grid are separated by the planes between the cells, and then each of them is
+    // referenced exactly once.
+    TestMesh grid{"grid", {}, {}};
+    for (int x = 0; x < 4; ++x)
+        for (int y = 0; y < 4; ++y)
+            for (int z = 0; z < 4; ++z) {
+                const Point3 p{float(x), float(y), float(z)};
+                grid.add_triangle(p, p + Vec3{0.1f, 0, 0}, p + Vec3{0, 0.1f, 0.05f});
+            }
+    KdBuildOptions no_duplicates;
+    no_duplicates.max_references_per_triangle = 1.0f;
+    const KdTree tree = KdTree::build(grid.view(), no_duplicates);
+    EXPECT_EQ(tree.report().references, grid.triangle_count());
+    EXPECT_GT(tree.report().leaves - tree.report().empty_leaves, 16u);
+}
+
 TEST(KdBuild, DegenerateTrianglesAreExcludedAndCounted) {
     TestMesh mesh = test::random_soup(200, 5);
     const float nan = std::numeric_limits<float>::quiet_NaN();
@@ -283,6 +326,8 @@ TEST(KdBuild, BadOptionsAreErrors) {
              with([](KdBuildOptions& o) { o.empty_bonus = 1.5f; }),
              with([&](KdBuildOptions& o) { o.empty_bonus = nan; }),
              with([](KdBuildOptions& o) { o.max_depth = -1; }),
+             with([](KdBuildOptions& o) { o.max_references_per_triangle = 0.5f; }),
+             with([&](KdBuildOptions& o) { o.max_references_per_triangle = nan; }),
              with([](KdBuildOptions& o) { o.threads = -2; }),
          })
         expect_error(mesh.view(), o, ErrorCode::invalid_argument);

@@ -61,6 +61,21 @@ inline TestMesh random_soup(std::size_t count, std::uint32_t seed) {
     return mesh;
 }
 
+/// A disc of `count` triangles sharing one vertex (the cap of a cone or cylinder): the centre
+/// at the origin, the rim on the unit circle in z = 0. Vertices are shared, as in a mesh file.
+inline TestMesh disc_fan(std::uint32_t count) {
+    TestMesh mesh{"disc_fan_" + std::to_string(count), {}, {}};
+    const std::uint32_t centre = mesh.add_vertex({0.0f, 0.0f, 0.0f});
+    for (std::uint32_t i = 0; i < count; ++i) {
+        const double angle = 2.0 * 3.14159265358979323846 * i / count;
+        mesh.add_vertex(
+            {static_cast<float>(std::cos(angle)), static_cast<float>(std::sin(angle)), 0.0f});
+    }
+    for (std::uint32_t i = 0; i < count; ++i)
+        mesh.indices.insert(mesh.indices.end(), {centre, 1 + i, 1 + (i + 1) % count});
+    return mesh;
+}
+
 /// A closed unit sphere (an icosahedron subdivided `levels` times, vertices shared).
 inline TestMesh icosphere(int levels) {
     TestMesh mesh{"icosphere_" + std::to_string(levels), {}, {}};

@@ -157,22 +157,25 @@ TEST(BadMesh, DuplicateAndCoincidentTrianglesHitOnceAtTheRightDistance) {
 }
 
 TEST(BadMesh, AMillionTrianglesAtOnePointBuildAndMiss) {
-    // 10^6 zero-area triangles at one point (rejected at precompute), plus a fan of 256 tiny
-    // real triangles sharing that point. The fan is kept small: the build of an N-triangle
-    // fan grows like N^2 (docs/robustness.md, "Open findings").
+    // 10^6 zero-area triangles at one point (rejected at precompute), plus a fan of 4096 tiny
+    // real triangles sharing that point: a high-valence vertex, whose build the reference
+    // budget keeps linear (docs/robustness.md, "High-valence vertices").
     Soup s;
     const Point3 p{0.25f, 0.25f, 0.0f};
     s.positions = {p.x, p.y, p.z};
     s.indices.assign(3'000'000, 0u);
-    for (int i = 0; i < 256; ++i) {
-        const float angle = 6.2831853f * static_cast<float>(i) / 256.0f;
+    constexpr int kFan = 4096;
+    for (int i = 0; i < kFan; ++i) {
+        const float angle = 6.2831853f * static_cast<float>(i) / kFan;
+        const float next = 6.2831853f * static_cast<float>(i + 1) / kFan;
         const Vec3 r{1e-3f * std::cos(angle), 1e-3f * std::sin(angle), 0.0f};
-        const Vec3 r2{1e-3f * std::cos(angle + 0.02f), 1e-3f * std::sin(angle + 0.02f), 0.0f};
+        const Vec3 r2{1e-3f * std::cos(next), 1e-3f * std::sin(next), 0.0f};
         s.add(p, p + r, p + r2);
     }
     const Scene scene(s.view());
     EXPECT_EQ(scene.report().triangles.zero_area, 1'000'000u);
-    EXPECT_EQ(scene.report().triangles.kept, 256u);
+    EXPECT_EQ(scene.report().triangles.kept, static_cast<std::size_t>(kFan));
+    EXPECT_LE(scene.report().references_per_triangle, KdBuildOptions{}.max_references_per_triangle);
     std::vector<Ray> rays = {Ray::half_line({0.5f, 0.5f, 1}, {0, 0, -1}),
                              Ray::half_line({0, 0, 1}, {0, 0, -1})};
     expect_all_miss(scene, rays, "million at a point, away");

@@ -31,6 +31,15 @@ struct KdBuildOptions {
     /// Depth limit; 0 means automatic: round(8 + 1.3 * log2(N)) for N valid triangles.
     /// Values above kKdMaxDepth are clamped to it.
     int max_depth = 0;
+    /// Reference budget R: the tree never holds more than R references per triangle. Every
+    /// node carries the product of (N_L + N_R) / N over the splits above it (the factor by
+    /// which its triangles have been duplicated); splits that would take that product above R
+    /// are not candidates, so such a node cuts only without duplicating, or becomes a leaf.
+    /// The SAH alone does not bound duplication: around a vertex shared by thousands of
+    /// triangles (the cap of a cone) every voxel would get a piece of each of them, down to
+    /// the depth limit (docs/robustness.md, "High-valence vertices"). Default 32, measured in
+    /// that section. Must be >= 1; +infinity turns it off.
+    float max_references_per_triangle = 32.0f;
     /// Worker threads: 0 = all the TBB scheduler offers, 1 = the serial path (no TBB tasks),
     /// n = at most n. The tree is bit-identical for every value.
     int threads = 0;
