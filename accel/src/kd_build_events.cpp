@@ -72,6 +72,10 @@ struct NodeTask {
 /// first descent a build allocates (and the kernel zero-fills fresh pages) almost never.
 /// Reuse only changes capacities, never contents, so the tree does not depend on it.
 struct Scratch {
+    /// Tasks whose event lists hold more than this are freed, not pooled: the few big nodes
+    /// near the root are built once, and pooling their lists kept their memory for the rest
+    /// of the build (the dragon's peak: 386 MiB pooled, 242 MiB capped; same instructions).
+    static constexpr std::size_t kMaxRecycledEvents = std::size_t{1} << 16;
     std::vector<std::uint8_t> side;
     std::vector<std::uint32_t> remap;
     EventLists fresh[2];
@@ -87,6 +91,10 @@ struct Scratch {
         // A depth-first build has at most two live tasks per level; more spares would only
         // hold memory.
         if (spare.size() >= 2 * static_cast<std::size_t>(kKdMaxDepth)) return;
+        std::size_t capacity = 0;
+        for (const std::vector<Event>& list : task.events)
+            capacity += list.capacity();
+        if (capacity > kMaxRecycledEvents) return;
         task.tris.clear();
         task.flat.clear();
         for (std::vector<Event>& list : task.events)

@@ -19,10 +19,11 @@ namespace {
 /// Peak bytes per input triangle of KdTree::build: the precomputed triangles, the root's
 /// event lists, the pointer-free build tree and the flat nodes and blocks that coexist while
 /// it is flattened. Measured as the maximum resident set of kdpack-build-stats over the
-/// triangle count (docs/robustness.md, "Scale"): 552 for the dragon (1.83 references per
-/// triangle), 1097 for a 10^6-triangle random soup (3.59); rounded up with room for the
+/// triangle count (docs/robustness.md, "Scale"): 291 for the dragon (1.52 references per
+/// triangle), 583 for a 10^6-triangle random soup (3.08); rounded up with room for the
 /// larger working set of bigger builds, so that a build is refused only when it would very
-/// likely not fit.
+/// likely not fit. A high-valence fan at the reference budget (28 references per triangle)
+/// peaked at 1.7-2.0 KB: the worst case the budget allows can exceed this by about 1.3x.
 constexpr std::size_t kPeakBytesPerTriangle = 1536;
 
 std::size_t soft_limit(int resource) {
