@@ -5,9 +5,9 @@
 //   BM_Trace/<ray class>/<mode>/kt:<K_T>  one thread tracing 256 x 256 primary rays and the
 //       shadow, ao and diffuse rays made from their hits (kdpack-bench's workloads) through
 //       Scene's single-ray, 16-wide packet and stream queries (items = rays), on trees built
-//       with traversal cost K_T = 15 (the default) and 30, so that one run compares the cost
-//       constants on the same rays. The scene is conference.ply.gz when the shared meshes
-//       are there, the built-in default scene otherwise (printed in the context as
+//       with traversal cost K_T = 15 (Wald & Havran's) and 30 (the default), so that one
+//       run compares the cost constants on the same rays. The scene is conference.ply.gz when the
+//       shared meshes are there, the built-in default scene otherwise (printed in the context as
 //       "trace_scene").
 //
 // Validate before timing (STYLE.md, practice 11): every build benchmark first checks 256
@@ -95,7 +95,8 @@ void BM_Build(benchmark::State& state, std::size_t resolution) {
     state.counters["triangles"] = static_cast<double>(mesh.triangle_count());
 }
 
-/// K_T values the trace benchmarks build trees with (the first is the default).
+/// K_T values the trace benchmarks build trees with: Wald & Havran's 15 and the default 30
+/// (KdBuildOptions::traversal_cost), named explicitly so the comparison survives a new default.
 constexpr float kTraversalCosts[] = {15.0f, 30.0f};
 
 /// The trace benchmarks' scene, engines and workloads, made once on first use.

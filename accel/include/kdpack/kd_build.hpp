@@ -6,7 +6,8 @@
 //     C = lambda * (K_T + K_I * (SA(VL)/SA(V) * NL + SA(VR)/SA(V) * NR)),
 // with lambda = empty_bonus when one side is empty and 1 otherwise; a voxel becomes a leaf
 // when the cheapest split costs more than making it a leaf (K_I * N) or at the depth limit.
-// The algorithm and the measured statistics are described in docs/kdtree.md.
+// The algorithm, the measurements behind the default constants and the tree statistics are
+// in docs/kdtree.md.
 #pragma once
 
 #include <cstddef>
@@ -18,11 +19,13 @@ namespace kdpack {
 /// Deepest tree the builder makes (and the traversal stack holds), whatever the options say.
 inline constexpr int kKdMaxDepth = 63;
 
-/// Build parameters. The defaults are Wald & Havran's (2006) constants; docs/kdtree.md has the
-/// measurements behind keeping them.
+/// Build parameters. K_I and lambda are Wald & Havran's (2006) values; K_T is twice theirs,
+/// chosen by measurement on the shared scenes (docs/kdtree.md, "Cost constants (measured)").
 struct KdBuildOptions {
-    /// K_T: cost of one inner-node traversal step, relative to intersection_cost.
-    float traversal_cost = 15.0f;
+    /// K_T: cost of one inner-node traversal step, relative to intersection_cost. 30 rather
+    /// than Wald & Havran's 15: on the shared scenes it halves the nodes, builds in ~25 % less
+    /// CPU time and ~35 % less memory, and traces as fast or faster (docs/kdtree.md).
+    float traversal_cost = 30.0f;
     /// K_I: cost of one ray-triangle test.
     float intersection_cost = 20.0f;
     /// lambda: factor applied to the cost of a split that leaves one child empty
