@@ -24,6 +24,7 @@
 // (simd/triangle_kernels.hpp; SSE2 is part of x86-64, so this TU needs no ISA dispatch),
 // bit-identical to the scalar test lane by lane in storage order; any-hit returns at the
 // first block with a hit.
+#include <algorithm>
 #include <cmath>
 
 #include "kdpack/kd_tree.hpp"
@@ -40,6 +41,17 @@ struct StackEntry {
     float floor; ///< smallest tmin of this entry and every entry below it
 };
 
+// min and max that return b when a is NaN (and so never NaN for a number b): one minss /
+// maxss each. std::fmin/fmax have the same result here but are libm calls at -O3 (GCC
+// inlines them only under -ffinite-math-only), and a call in the traversal loop spills
+// every live float register.
+inline float min_or(float a, float b) {
+    return a < b ? a : b;
+}
+inline float max_or(float a, float b) {
+    return a > b ? a : b;
+}
+
 /// Whether a ray can be traced at all; everything else is a defined miss.
 bool traceable(const Ray& ray) {
     return is_finite(ray.origin) && is_finite(ray.direction) && ray.direction != Vec3{} &&
@@ -55,9 +67,9 @@ bool KdTree::traverse(const Ray& ray, Hit& hit, KdTraversalStats* stats) const {
     const WatertightRay sheared = Watertight ? prepare_watertight(ray) : WatertightRay{};
     const Vec3 inv_dir{1.0f / ray.direction.x, 1.0f / ray.direction.y, 1.0f / ray.direction.z};
     const float band =
-        kSplitBand * (coordinate_scale_ +
-                      std::fmax(std::fabs(ray.origin.x),
-                                std::fmax(std::fabs(ray.origin.y), std::fabs(ray.origin.z))));
+        kSplitBand *
+        (coordinate_scale_ +
+         std::max({std::fabs(ray.origin.x), std::fabs(ray.origin.y), std::fabs(ray.origin.z)}));
     // The scene box is grown by the band as well: seen from an origin much farther out than
     // the scene is wide (a tiny scene), the slab distances round by more than the box's width
     // and the exact box's interval can come out empty.
@@ -75,7 +87,7 @@ bool KdTree::traverse(const Ray& ray, Hit& hit, KdTraversalStats* stats) const {
     StackEntry stack[kKdMaxDepth + 1];
     int top = 0;
     const auto push = [&](std::uint32_t node, float t0, float t1) {
-        const float floor = top > 0 ? std::fmin(t0, stack[top - 1].floor) : t0;
+        const float floor = top > 0 ? min_or(t0, stack[top - 1].floor) : t0;
         stack[top++] = {node, t0, t1, floor};
     };
     // Smallest tmin of the stacked cells (+inf when none is left).
@@ -91,7 +103,7 @@ bool KdTree::traverse(const Ray& ray, Hit& hit, KdTraversalStats* stats) const {
             const float inv = split_inv[axis];
             // Finite inv and finite operands: t_plane is never NaN (no 0 * inf). The ends of
             // the band are NaN only if both overflow (coordinates beyond ~1e14): then both
-            // children are visited over the whole range (fmax/fmin drop the NaN).
+            // children are visited over the whole range (max_or/min_or drop the NaN).
             const float t_plane = (node.split() - ray.origin[axis]) * inv;
             const float near_end = t_plane + slack[axis], far_start = t_plane - slack[axis];
             const std::uint32_t below = node.below_child(), above = below + 1;
@@ -103,9 +115,9 @@ bool KdTree::traverse(const Ray& ray, Hit& hit, KdTraversalStats* stats) const {
             } else if (near_end < tmin) {
                 index = far;
             } else {
-                push(far, std::fmax(far_start, tmin), tmax);
+                push(far, max_or(far_start, tmin), tmax);
                 index = near;
-                tmax = std::fmin(near_end, tmax);
+                tmax = min_or(near_end, tmax);
             }
             continue;
         }
