@@ -27,35 +27,8 @@ using test::BruteForce;
 using test::camera_rays;
 using test::runnable_isas;
 using test::same_closest_hit;
+using test::split_plane_rays;
 using test::TestMesh;
-
-/// Rays lying exactly in split planes of the tree (zero direction along the split axis),
-/// eight at a time in one plane from nearby origins, so that whole packets share the plane.
-std::vector<Ray> split_plane_rays(const Scene& scene, std::size_t count, std::uint32_t seed) {
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
-    std::vector<std::pair<int, float>> splits;
-    for (const KdNode& node : scene.tree().nodes())
-        if (!node.is_leaf()) splits.emplace_back(node.axis(), node.split());
-    std::vector<Ray> rays;
-    if (splits.empty()) return rays;
-    const Box3 box = scene.bounds();
-    const Vec3 diag = box.diagonal();
-    while (rays.size() < count) {
-        const auto [axis, split] = splits[rng() % splits.size()];
-        Point3 base = box.lo + Vec3{diag.x * unit(rng), diag.y * unit(rng), diag.z * unit(rng)};
-        const Vec3 d0 = test::random_direction(rng);
-        for (int i = 0; i < 8; ++i) {
-            Point3 origin =
-                base + 0.01f * Vec3{diag.x * unit(rng), diag.y * unit(rng), diag.z * unit(rng)};
-            origin[axis] = split;
-            Vec3 d = d0 + 0.05f * test::random_direction(rng);
-            d[axis] = (i % 2 == 0) ? 0.0f : -0.0f;
-            rays.push_back(Ray::half_line(origin, d));
-        }
-    }
-    return rays;
-}
 
 /// Fills every field of a packet pair with a recognisable pattern, so that any write to an
 /// inactive lane is visible.
@@ -191,7 +164,7 @@ void check_width(const std::string& name, const Scene& scene, const BruteForce& 
     const std::vector<Ray> inside = camera_rays(center + Vec3{0.01f, -0.02f, 0.03f} * radius,
                                                 center + Vec3{1, 0.2f, 0.1f}, 16, 16, 4);
     const std::vector<Ray> mixed = test::random_rays(box, 2048, 91);
-    const std::vector<Ray> planes = split_plane_rays(scene, 512, 92);
+    const std::vector<Ray> planes = split_plane_rays(scene, 512, 92, 8);
     const std::size_t tile = 256 / W;
     for (const std::size_t group : {tile, std::size_t{3}, 3 * tile + 1}) {
         const std::string g = " group " + std::to_string(group);

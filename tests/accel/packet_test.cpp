@@ -25,29 +25,8 @@ using test::BruteForce;
 using test::camera_rays;
 using test::hits_at;
 using test::runnable_isas;
+using test::split_plane_rays;
 using test::TestMesh;
-
-/// Rays lying exactly in split planes of the tree (zero direction along the split axis).
-std::vector<Ray> split_plane_rays(const Scene& scene, std::size_t count, std::uint32_t seed) {
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
-    std::vector<std::pair<int, float>> splits;
-    for (const KdNode& node : scene.tree().nodes())
-        if (!node.is_leaf()) splits.emplace_back(node.axis(), node.split());
-    std::vector<Ray> rays;
-    if (splits.empty()) return rays;
-    const Box3 box = scene.bounds();
-    const Vec3 diag = box.diagonal();
-    for (std::size_t i = 0; i < count; ++i) {
-        const auto [axis, split] = splits[rng() % splits.size()];
-        Point3 origin = box.lo + Vec3{diag.x * unit(rng), diag.y * unit(rng), diag.z * unit(rng)};
-        origin[axis] = split;
-        Vec3 d = test::random_direction(rng);
-        d[axis] = (i % 2 == 0) ? 0.0f : -0.0f;
-        rays.push_back(Ray::half_line(origin, d));
-    }
-    return rays;
-}
 
 template <int W>
 struct Packets {
@@ -201,7 +180,7 @@ RaySets ray_sets(const Scene& scene, int tile_w, int tile_h, std::size_t count) 
     sets.camera_inside = camera_rays(center + Vec3{0.01f, -0.02f, 0.03f} * radius,
                                      center + Vec3{1, 0.2f, 0.1f}, tile_w, tile_h, tiles);
     sets.mixed = test::random_rays(box, count, 77);
-    sets.in_planes = split_plane_rays(scene, count / 4, 78);
+    sets.in_planes = split_plane_rays(scene, count / 4, 78, 1);
     return sets;
 }
 

@@ -2,6 +2,8 @@
 #pragma once
 
 #include <cmath>
+#include <random>
+#include <utility>
 #include <vector>
 
 #include "kd_test_support.hpp"
@@ -61,6 +63,40 @@ inline std::vector<Ray> camera_rays(Point3 eye, Point3 target, int tile_w, int t
                     const float sy = (2.0f * (y + 0.5f) / height - 1.0f) * 0.6f;
                     rays.push_back(Ray::half_line(eye, forward + sx * right + sy * up));
                 }
+    return rays;
+}
+
+/// Rays lying exactly in split planes of the scene's tree (zero direction along the split
+/// axis, +0 and -0 in turn), `per_plane` consecutive rays in one plane. With per_plane > 1
+/// they start near each other and point in nearly one direction, so that whole packets
+/// share the plane; with 1 every ray has its own plane, origin and direction.
+inline std::vector<Ray> split_plane_rays(const Scene& scene, std::size_t count, std::uint32_t seed,
+                                         int per_plane) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+    std::vector<std::pair<int, float>> splits;
+    for (const KdNode& node : scene.tree().nodes())
+        if (!node.is_leaf()) splits.emplace_back(node.axis(), node.split());
+    std::vector<Ray> rays;
+    if (splits.empty()) return rays;
+    const Box3 box = scene.bounds();
+    const Vec3 diag = box.diagonal();
+    const auto in_box = [&] {
+        return Vec3{diag.x * unit(rng), diag.y * unit(rng), diag.z * unit(rng)};
+    };
+    const bool grouped = per_plane > 1;
+    while (rays.size() < count) {
+        const auto [axis, split] = splits[rng() % splits.size()];
+        const Point3 base = box.lo + in_box();
+        const Vec3 d0 = random_direction(rng);
+        for (int i = 0; i < per_plane && rays.size() < count; ++i) {
+            Point3 origin = grouped ? base + 0.01f * in_box() : base;
+            origin[axis] = split;
+            Vec3 d = grouped ? d0 + 0.05f * random_direction(rng) : d0;
+            d[axis] = rays.size() % 2 == 0 ? 0.0f : -0.0f;
+            rays.push_back(Ray::half_line(origin, d));
+        }
+    }
     return rays;
 }
 
