@@ -172,10 +172,12 @@ class Builder {
         if (n == 0 || task.depth >= depth_limit_ || !(area > 0.0f)) return best;
         const float inv_area = 1.0f / area;
         // The reference budget: splits whose children hold more triangles than this in all
-        // are not candidates (a split that duplicates nothing always is).
-        const double max_children =
+        // are not candidates. A split that duplicates nothing always is, also when rounding
+        // has put the node's duplication an ulp above the budget.
+        const double max_children = std::max(
+            static_cast<double>(n),
             static_cast<double>(n) *
-            (static_cast<double>(options_.max_references_per_triangle) / task.duplication);
+                (static_cast<double>(options_.max_references_per_triangle) / task.duplication));
         const Vec3 extent = task.voxel.diagonal();
         for (int k = 0; k < 3; ++k) {
             const float lo = task.voxel.lo[k], hi = task.voxel.hi[k];
