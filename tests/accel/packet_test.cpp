@@ -24,52 +24,18 @@ namespace {
 using test::BruteForce;
 using test::camera_rays;
 using test::hits_at;
+using test::Masks;
+using test::poison;
 using test::runnable_isas;
+using test::same_lane;
 using test::split_plane_rays;
+using test::Tally;
 using test::TestMesh;
 
 template <int W>
 struct Packets {
     RayPacket<W> rays;
     HitPacket<W> hits;
-};
-
-/// Fills every field of both packets with a recognisable pattern, so that any write to an
-/// inactive lane is visible.
-template <int W>
-void poison(Packets<W>& p, std::uint32_t seed) {
-    std::mt19937 rng(seed);
-    for (int i = 0; i < W; ++i) {
-        set_ray(p.rays, i, Ray{{1.5f, -2.5f, 3.5f}, {0.25f, 0.5f, -1.0f}, 0.125f, 99.0f});
-        p.rays.time[i] = 0.5f;
-        p.rays.mask[i] = p.rays.id[i] = p.rays.flags[i] = rng();
-        p.hits.Ng_x[i] = p.hits.Ng_y[i] = p.hits.Ng_z[i] = 7.0f;
-        p.hits.u[i] = p.hits.v[i] = 0.75f;
-        p.hits.prim_id[i] = p.hits.geom_id[i] = p.hits.inst_id[i] = 0xdeadbeefu + i;
-    }
-}
-
-/// Whether lane i of two packets is bit for bit the same in every field.
-template <int W>
-bool same_lane(const Packets<W>& a, const Packets<W>& b, int i) {
-    const auto same = [i](const auto& x, const auto& y) {
-        return std::memcmp(&x[i], &y[i], sizeof(x[i])) == 0;
-    };
-    const RayPacket<W>&ra = a.rays, &rb = b.rays;
-    const HitPacket<W>&ha = a.hits, &hb = b.hits;
-    return same(ra.org_x, rb.org_x) && same(ra.org_y, rb.org_y) && same(ra.org_z, rb.org_z) &&
-           same(ra.tnear, rb.tnear) && same(ra.dir_x, rb.dir_x) && same(ra.dir_y, rb.dir_y) &&
-           same(ra.dir_z, rb.dir_z) && same(ra.time, rb.time) && same(ra.tfar, rb.tfar) &&
-           same(ra.mask, rb.mask) && same(ra.id, rb.id) && same(ra.flags, rb.flags) &&
-           same(ha.Ng_x, hb.Ng_x) && same(ha.Ng_y, hb.Ng_y) && same(ha.Ng_z, hb.Ng_z) &&
-           same(ha.u, hb.u) && same(ha.v, hb.v) && same(ha.prim_id, hb.prim_id) &&
-           same(ha.geom_id, hb.geom_id) && same(ha.inst_id, hb.inst_id);
-}
-
-enum class Masks { all, random };
-
-struct Tally {
-    std::size_t lanes = 0, hits = 0, failures = 0;
 };
 
 /// Records a failure, printing only the first few.
@@ -91,7 +57,7 @@ Tally check_packets(const Scene& scene, const BruteForce& reference, std::span<c
     for (std::size_t base = 0; base < rays.size(); base += W) {
         const int n = static_cast<int>(std::min<std::size_t>(W, rays.size() - base));
         Packets<W> before;
-        poison(before, static_cast<std::uint32_t>(base));
+        poison(before.rays, before.hits, static_cast<std::uint32_t>(base));
         int valid[W] = {};
         for (int i = 0; i < n; ++i) {
             valid[i] = (masks == Masks::all || rng() % 3 != 0) ? -1 : 0;
@@ -106,7 +72,8 @@ Tally check_packets(const Scene& scene, const BruteForce& reference, std::span<c
         for (int i = 0; i < W; ++i) {
             const std::size_t index = base + i;
             if (!valid[i]) {
-                if (!same_lane(closest, before, i) || !same_lane(occluded, before, i))
+                if (!same_lane(closest.rays, closest.hits, before.rays, before.hits, i) ||
+                    !same_lane(occluded.rays, occluded.hits, before.rays, before.hits, i))
                     fail(tally, label, index, ray_at(before.rays, i), "inactive lane was written");
                 continue;
             }
@@ -127,10 +94,11 @@ Tally check_packets(const Scene& scene, const BruteForce& reference, std::span<c
                          std::to_string(single_hit) + "/" + std::to_string(single_occluded));
                 continue;
             }
-            if (!packet_occluded && !same_lane(occluded, before, i))
+            if (!packet_occluded &&
+                !same_lane(occluded.rays, occluded.hits, before.rays, before.hits, i))
                 fail(tally, label, index, ray, "unoccluded lane was written");
             if (!packet_hit) {
-                if (!same_lane(closest, before, i))
+                if (!same_lane(closest.rays, closest.hits, before.rays, before.hits, i))
                     fail(tally, label, index, ray, "lane without a hit was written");
                 continue;
             }

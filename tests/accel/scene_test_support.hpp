@@ -2,12 +2,15 @@
 #pragma once
 
 #include <cmath>
+#include <cstddef>
+#include <cstring>
 #include <random>
 #include <utility>
 #include <vector>
 
 #include "kd_test_support.hpp"
 #include "kdpack/isa.hpp"
+#include "kdpack/packet.hpp"
 #include "kdpack/ray.hpp"
 #include "kdpack/scene.hpp"
 
@@ -99,5 +102,44 @@ inline std::vector<Ray> split_plane_rays(const Scene& scene, std::size_t count, 
     }
     return rays;
 }
+
+/// Fills every field of a packet pair with a recognisable pattern, so that any write to an
+/// inactive lane is visible.
+template <int W>
+void poison(RayPacket<W>& rays, HitPacket<W>& hits, std::uint32_t seed) {
+    std::mt19937 rng(seed);
+    for (int i = 0; i < W; ++i) {
+        set_ray(rays, i, Ray{{1.5f, -2.5f, 3.5f}, {0.25f, 0.5f, -1.0f}, 0.125f, 99.0f});
+        rays.time[i] = 0.5f;
+        rays.mask[i] = rays.id[i] = rays.flags[i] = rng();
+        hits.Ng_x[i] = hits.Ng_y[i] = hits.Ng_z[i] = 7.0f;
+        hits.u[i] = hits.v[i] = 0.75f;
+        hits.prim_id[i] = hits.geom_id[i] = hits.inst_id[i] = 0xdeadbeefu + i;
+    }
+}
+
+/// Whether lane i of two packet pairs is bit for bit the same in every field.
+template <int W>
+bool same_lane(const RayPacket<W>& ra, const HitPacket<W>& ha, const RayPacket<W>& rb,
+               const HitPacket<W>& hb, int i) {
+    const auto same = [i](const auto& x, const auto& y) {
+        return std::memcmp(&x[i], &y[i], sizeof(x[i])) == 0;
+    };
+    return same(ra.org_x, rb.org_x) && same(ra.org_y, rb.org_y) && same(ra.org_z, rb.org_z) &&
+           same(ra.tnear, rb.tnear) && same(ra.dir_x, rb.dir_x) && same(ra.dir_y, rb.dir_y) &&
+           same(ra.dir_z, rb.dir_z) && same(ra.time, rb.time) && same(ra.tfar, rb.tfar) &&
+           same(ra.mask, rb.mask) && same(ra.id, rb.id) && same(ra.flags, rb.flags) &&
+           same(ha.Ng_x, hb.Ng_x) && same(ha.Ng_y, hb.Ng_y) && same(ha.Ng_z, hb.Ng_z) &&
+           same(ha.u, hb.u) && same(ha.v, hb.v) && same(ha.prim_id, hb.prim_id) &&
+           same(ha.geom_id, hb.geom_id) && same(ha.inst_id, hb.inst_id);
+}
+
+/// Which lanes of the checked packets are active: all, or a random two thirds.
+enum class Masks { all, random };
+
+/// Lanes checked, of them hits, and failures, of one packet or group check.
+struct Tally {
+    std::size_t lanes = 0, hits = 0, failures = 0;
+};
 
 } // namespace kdpack::test
