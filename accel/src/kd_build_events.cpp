@@ -74,7 +74,8 @@ struct NodeTask {
 struct Scratch {
     /// Tasks whose event lists hold more than this are freed, not pooled: the few big nodes
     /// near the root are built once, and pooling their lists kept their memory for the rest
-    /// of the build (the dragon's peak: 386 MiB pooled, 242 MiB capped; same instructions).
+    /// of the build (dragon peak 386 MiB pooled, 242 MiB capped; the bunny's build runs the
+    /// same instructions either way).
     static constexpr std::size_t kMaxRecycledEvents = std::size_t{1} << 16;
     std::vector<std::uint8_t> side;
     std::vector<std::uint32_t> remap;
@@ -173,11 +174,13 @@ class Builder {
         const float inv_area = 1.0f / area;
         // The reference budget: splits whose children hold more triangles than this in all
         // are not candidates. A split that duplicates nothing always is, also when rounding
-        // has put the node's duplication an ulp above the budget.
-        const double max_children = std::max(
-            static_cast<double>(n),
+        // has put the node's duplication an ulp above the budget. An integer, so that the
+        // sweep compares counts without converting them.
+        const double budget =
             static_cast<double>(n) *
-                (static_cast<double>(options_.max_references_per_triangle) / task.duplication));
+            (static_cast<double>(options_.max_references_per_triangle) / task.duplication);
+        const std::size_t max_children =
+            budget >= 0x1p63 ? SIZE_MAX : std::max(n, static_cast<std::size_t>(budget));
         const Vec3 extent = task.voxel.diagonal();
         for (int k = 0; k < 3; ++k) {
             const float lo = task.voxel.lo[k], hi = task.voxel.hi[k];
@@ -196,8 +199,7 @@ class Builder {
                 right -= planars + ends;
                 // Planes on the voxel boundary would cut off an empty child of zero volume,
                 // which the empty bonus would make attractive forever.
-                if (lo < p && p < hi &&
-                    static_cast<double>(left + planars + right) <= max_children) {
+                if (lo < p && p < hi && left + planars + right <= max_children) {
                     const float p_below = 2.0f * (cap + (p - lo) * side) * inv_area;
                     const float p_above = 2.0f * (cap + (hi - p) * side) * inv_area;
                     const float cost_left = cost(p_below, p_above, left + planars, right);
