@@ -2,6 +2,7 @@
 // queries, and the ISA -> packet-tracer table. Streams are in stream.cpp.
 #include "kdpack/scene.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <string>
@@ -50,8 +51,15 @@ std::uint32_t trace_lanes(const KdTree& tree, RayPacket<W>& rays, HitPacket<W>* 
 template <int W>
 constexpr PacketTracer<W> scalar_tracer() {
     constexpr bool kCount = KdTree::kStatsEnabled;
-    return {Isa::scalar, &trace_lanes<false, false, W>, &trace_lanes<true, false, W>,
-            &trace_lanes<false, kCount, W>, &trace_lanes<true, kCount, W>};
+    return {Isa::scalar,
+            &trace_lanes<false, false, W>,
+            &trace_lanes<true, false, W>,
+            &trace_lanes<false, kCount, W>,
+            &trace_lanes<true, kCount, W>,
+            &trace_one_by_one<&trace_lanes<false, false, W>, W>,
+            &trace_one_by_one<&trace_lanes<true, false, W>, W>,
+            &trace_one_by_one<&trace_lanes<false, kCount, W>, W>,
+            &trace_one_by_one<&trace_lanes<true, kCount, W>, W>};
 }
 
 constexpr PacketTracer<4> kScalar4 = scalar_tracer<4>();
@@ -199,39 +207,53 @@ void check_group(std::size_t packets, std::size_t hits, std::size_t valid) {
                                                      " and " + std::to_string(valid));
 }
 
+/// Traces a group query's packets kGroupRays rays at a time with `trace` (a PacketTracer's
+/// TraceGroup); occlusion (`hits` null) marks the occluded lanes.
+template <int W>
+void trace_group(typename detail::PacketTracer<W>::TraceGroup trace, const KdTree& tree,
+                 std::span<RayPacket<W>> rays, HitPacket<W>* hits, std::span<const int> valid,
+                 PacketTraversalStats* stats) {
+    constexpr std::size_t kPackets = kGroupRays / W;
+    for (std::size_t m = 0; m < rays.size(); m += kPackets) {
+        const std::size_t count = std::min(kPackets, rays.size() - m);
+        std::uint32_t bits[kPackets], result[kPackets];
+        for (std::size_t k = 0; k < count; ++k)
+            bits[k] = lane_bits<W>(valid.subspan((m + k) * W).template first<W>());
+        trace(tree, &rays[m], hits ? &hits[m] : nullptr, bits, static_cast<int>(count), result,
+              stats);
+        if (!hits)
+            for (std::size_t k = 0; k < count; ++k)
+                mark_occluded(rays[m + k], result[k]);
+    }
+}
+
 } // namespace
 
-// The group queries trace packet by packet: the large-packet traversals tried so far were
-// slower than the packet traversal (docs/performance-log.md, "Coherent rays").
 template <int W>
 void Scene::intersect(std::span<RayPacket<W>> rays, std::span<HitPacket<W>> hits,
                       std::span<const int> valid) const {
     check_group<W>(rays.size(), hits.size(), valid.size());
-    for (std::size_t m = 0; m < rays.size(); ++m)
-        intersect<W>(rays[m], hits[m], valid.subspan(m * W).template first<W>());
+    trace_group<W>(tracer<W>().group_intersect, tree_, rays, hits.data(), valid, nullptr);
 }
 
 template <int W>
 void Scene::occluded(std::span<RayPacket<W>> rays, std::span<const int> valid) const {
     check_group<W>(rays.size(), rays.size(), valid.size());
-    for (std::size_t m = 0; m < rays.size(); ++m)
-        occluded<W>(rays[m], valid.subspan(m * W).template first<W>());
+    trace_group<W>(tracer<W>().group_occluded, tree_, rays, nullptr, valid, nullptr);
 }
 
 template <int W>
 void Scene::intersect(std::span<RayPacket<W>> rays, std::span<HitPacket<W>> hits,
                       std::span<const int> valid, PacketTraversalStats& stats) const {
     check_group<W>(rays.size(), hits.size(), valid.size());
-    for (std::size_t m = 0; m < rays.size(); ++m)
-        intersect<W>(rays[m], hits[m], valid.subspan(m * W).template first<W>(), stats);
+    trace_group<W>(tracer<W>().group_intersect_counted, tree_, rays, hits.data(), valid, &stats);
 }
 
 template <int W>
 void Scene::occluded(std::span<RayPacket<W>> rays, std::span<const int> valid,
                      PacketTraversalStats& stats) const {
     check_group<W>(rays.size(), rays.size(), valid.size());
-    for (std::size_t m = 0; m < rays.size(); ++m)
-        occluded<W>(rays[m], valid.subspan(m * W).template first<W>(), stats);
+    trace_group<W>(tracer<W>().group_occluded_counted, tree_, rays, nullptr, valid, &stats);
 }
 
 #define KDPACK_GROUP_QUERIES(W)                                                                    \

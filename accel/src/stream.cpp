@@ -123,8 +123,11 @@ void trace_stream(const KdTree& tree, const detail::PacketTracer<W>& tracer,
     StreamScratch& scratch = thread_scratch();
     scratch.reserve(std::min(kChunk, rays.size()));
     const RayKey key_of(tree.bounds());
-    RayPacket<W> packet;
-    HitPacket<W> hits;
+    // Groups of up to kGroupRays / W packets of one octant, traced together.
+    constexpr int kPackets = kGroupRays / W;
+    RayPacket<W> packets[kPackets];
+    HitPacket<W> hits[kPackets];
+    std::uint32_t valid[kPackets], result[kPackets];
     for (std::size_t base = 0; base < rays.size(); base += kChunk) {
         const std::size_t n = std::min(kChunk, rays.size() - base);
         for (std::size_t i = 0; i < n; ++i) {
@@ -137,25 +140,35 @@ void trace_stream(const KdTree& tree, const detail::PacketTracer<W>& tracer,
         // Packets of up to W consecutive sorted rays, never straddling two octants.
         for (std::size_t first = 0; first < n;) {
             const std::uint32_t octant = key[first] >> kMortonBits;
-            int lanes = 1;
-            while (lanes < W && first + lanes < n && key[first + lanes] >> kMortonBits == octant)
-                ++lanes;
-            for (int lane = 0; lane < lanes; ++lane)
-                set_ray(packet, lane, rays[order[first + lane]]);
-            const std::uint32_t valid = (1u << lanes) - 1u;
-            if constexpr (AnyHit) {
-                const std::uint32_t occluded =
-                    tracer.occluded(tree, packet, nullptr, valid, nullptr);
-                for (int lane = 0; lane < lanes; ++lane)
-                    out.occluded[order[first + lane]] = (occluded >> lane) & 1u;
-            } else {
-                clear_hits(hits);
-                tracer.intersect(tree, packet, &hits, valid, nullptr);
-                for (int lane = 0; lane < lanes; ++lane)
-                    out.hits[order[first + lane]] =
-                        hits.prim_id[lane] == kInvalidPrim ? Hit{} : hit_at(packet, hits, lane);
+            const std::size_t group_first = first;
+            int count = 0;
+            while (count < kPackets && first < n && key[first] >> kMortonBits == octant) {
+                int lanes = 0;
+                for (;
+                     lanes < W && first + lanes < n && key[first + lanes] >> kMortonBits == octant;
+                     ++lanes)
+                    set_ray(packets[count], lanes, rays[order[first + lanes]]);
+                valid[count++] = (1u << lanes) - 1u;
+                first += lanes;
             }
-            first += lanes;
+            if constexpr (!AnyHit)
+                for (int m = 0; m < count; ++m)
+                    clear_hits(hits[m]);
+            if constexpr (AnyHit)
+                tracer.group_occluded(tree, packets, nullptr, valid, count, result, nullptr);
+            else
+                tracer.group_intersect(tree, packets, hits, valid, count, result, nullptr);
+            std::size_t next = group_first;
+            for (int m = 0; m < count; ++m) {
+                for (int lane = 0; lane < W && ((valid[m] >> lane) & 1u); ++lane, ++next) {
+                    if constexpr (AnyHit)
+                        out.occluded[order[next]] = (result[m] >> lane) & 1u;
+                    else
+                        out.hits[order[next]] = hits[m].prim_id[lane] == kInvalidPrim
+                                                    ? Hit{}
+                                                    : hit_at(packets[m], hits[m], lane);
+                }
+            }
         }
     }
 }

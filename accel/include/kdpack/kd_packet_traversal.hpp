@@ -23,6 +23,13 @@
 // [d - s, tfar], with the same finite 1/D for D = 0, so a lane visits the cells the
 // single-ray traversal visits for its ray.
 //
+// Groups: traverse_kd_packets walks G register packets of one octant as one (a node is
+// visited when any lane of any packet needs it; every lane keeps its own range, stack entry
+// and termination, so each lane's answer is the one its packet gets alone). G = 1 is the
+// packet traversal; the group queries and the streams use G = kGroupRays / width (64 rays:
+// an 8 x 8 pixel block of camera rays), which shares a step's node load, branches and stack
+// walk among 64 rays (docs/traversal.md, "Group traversal").
+//
 // Leaves run the projection test (intersect_block) on KdTree::blocks() or, in the
 // watertight mode, the watertight test (intersect_watertight_block) on
 // KdTree::watertight_blocks(): the Block type parameter, chosen once per register packet
@@ -64,70 +71,114 @@ struct PacketCounters {
                   active_lane_steps = 0;
 };
 
-/// Traces the active lanes of `rays` through the tree. Precondition: all active lanes have
-/// direction sign bits equal to bits 0, 1, 2 of `octant` (x, y, z). Closest hit (AnyHit =
-/// false): hits are updated where a closer hit is found and those lanes returned. AnyHit:
-/// returns the occluded lanes (hits.t bounds the distance: pass HitPacket::none()).
-/// `scale` is KdTree::coordinate_scale(). Count = true adds the work to `counters`.
-template <bool AnyHit, bool Count, class Arch, class Block>
-Mask<Arch> traverse_kd_packet(std::span<const KdNode> nodes, std::span<const Block> blocks,
-                              const Box3& bounds, float scale, const RayPacket<Arch>& rays,
-                              std::uint32_t octant, HitPacket<Arch>& hits,
-                              PacketCounters& counters) {
+/// The per-axis terms of a register packet's inner steps: the split distances' finite 1/D and
+/// the split band in t (as kd_traverse.cpp).
+template <class Arch>
+struct SplitTerms {
+    Floats<Arch> inv[3], slack[3];
+};
+
+template <class Arch>
+[[gnu::always_inline]] inline SplitTerms<Arch> split_terms(const RayPacket<Arch>& rays,
+                                                           float scale) {
     using F = Floats<Arch>;
     const F inf(kInfinity);
-    F tnear, tfar;
-    // The scene box grown by the widest split band of the active lanes (kd_traverse.cpp grows
-    // it by the ray's own band; a wider box only adds empty space around the scene). Lanes
-    // with a NaN/Inf origin are left out: intersect_box rejects them anyway.
-    float largest_origin = 0.0f;
-    for (int a = 0; a < 3; ++a) {
+    // The largest |origin| component by compares: xsimd::max (maxps with an undefined
+    // pass-through on AVX-512) trips GCC 12's -Wuninitialized false positive when inlined
+    // here. The two differ only in lanes with a NaN origin, which the box test rejects.
+    F largest = xsimd::abs(rays.org[0]);
+    for (int a = 1; a < 3; ++a) {
         const F o = xsimd::abs(rays.org[a]);
-        largest_origin = std::fmax(largest_origin,
-                                   reduce_max(xsimd::select(rays.active & (o < inf), o, F(0.0f))));
+        largest = xsimd::select(o > largest, o, largest);
     }
-    const float box_pad = kSplitBand * (scale + largest_origin);
-    // `alive`: lanes still searching; `active`: alive lanes whose ray crosses the current cell.
-    Mask<Arch> alive = intersect_box(rays, rays.active, bounds.grown(box_pad), tnear, tfar);
-    Mask<Arch> found(false);
-    if (xsimd::none(alive)) return found;
-    const F band =
-        F(kSplitBand) *
-        (F(scale) + xsimd::max(xsimd::abs(rays.org[0]),
-                               xsimd::max(xsimd::abs(rays.org[1]), xsimd::abs(rays.org[2]))));
-    // Per axis: the split distances' finite 1/D and the band in t (as kd_traverse.cpp).
-    F split_inv[3], slack[3];
+    const F band = F(kSplitBand) * (F(scale) + largest);
+    SplitTerms<Arch> terms;
     for (int a = 0; a < 3; ++a) {
         const F inv = rays.inv_dir[a];
-        split_inv[a] =
+        terms.inv[a] =
             xsimd::select(xsimd::abs(inv) < inf, inv,
                           xsimd::select(inv > F(0.0f), F(kParallelInverse), F(-kParallelInverse)));
-        slack[a] = band * xsimd::abs(split_inv[a]);
+        terms.slack[a] = band * xsimd::abs(terms.inv[a]);
     }
+    return terms;
+}
+
+/// The largest |origin| component over the active lanes with a finite origin (NaN/Inf
+/// origins are rejected by the box test anyway).
+template <class Arch>
+[[gnu::always_inline]] inline float largest_origin(const RayPacket<Arch>& rays) {
+    using F = Floats<Arch>;
+    const F inf(kInfinity);
+    float largest = 0.0f;
+    for (int a = 0; a < 3; ++a) {
+        const F o = xsimd::abs(rays.org[a]);
+        largest =
+            std::fmax(largest, reduce_max(xsimd::select(rays.active & (o < inf), o, F(0.0f))));
+    }
+    return largest;
+}
+
+/// Traces the active lanes of G register packets through the tree as one: a node is visited
+/// when any lane of any of the packets needs it, and each lane keeps its own range, stack
+/// entries and termination, exactly as if its packet were traced alone (so G = 1 is the
+/// plain packet traversal; a larger G shares the node loads, branches and stack walk of one
+/// step among G·width rays). Precondition: all active lanes have direction sign bits equal
+/// to bits 0, 1, 2 of `octant` (x, y, z). Closest hit (AnyHit = false): hits[g] are updated
+/// where a closer hit is found and found[g] gets those lanes. AnyHit: found[g] gets the
+/// occluded lanes (hits[g].t bounds the distance: pass HitPacket::none()). `scale` is
+/// KdTree::coordinate_scale(). Count = true adds the work to `counters` (a step of the G
+/// packets counts once, its active lanes over all of them).
+template <bool AnyHit, bool Count, int G, class Arch, class Block>
+void traverse_kd_packets(std::span<const KdNode> nodes, std::span<const Block> blocks,
+                         const Box3& bounds, float scale, const RayPacket<Arch>* rays,
+                         std::uint32_t octant, HitPacket<Arch>* hits, Mask<Arch>* found,
+                         PacketCounters& counters) {
+    using F = Floats<Arch>;
+    const F inf(kInfinity);
+    // The scene box grown by the widest split band of the active lanes (kd_traverse.cpp grows
+    // it by the ray's own band; a wider box only adds empty space around the scene).
+    float widest_origin = 0.0f;
+    for (int g = 0; g < G; ++g)
+        widest_origin = std::fmax(widest_origin, largest_origin(rays[g]));
+    const Box3 box = bounds.grown(kSplitBand * (scale + widest_origin));
+    // Per packet: `alive`, lanes still searching; `active`, alive lanes whose ray crosses the
+    // current cell.
+    F tnear[G], tfar[G];
+    Mask<Arch> alive[G], active[G];
+    SplitTerms<Arch> terms[G];
+    bool any_alive = false;
+    for (int g = 0; g < G; ++g) {
+        found[g] = Mask<Arch>(false);
+        alive[g] = intersect_box(rays[g], rays[g].active, box, tnear[g], tfar[g]);
+        active[g] = alive[g];
+        any_alive = any_alive || xsimd::any(alive[g]);
+        terms[g] = split_terms(rays[g], scale);
+    }
+    if (!any_alive) return;
     constexpr bool kWatertight = std::is_same_v<Block, KdTree::WatertightBlock>;
     static_assert(kWatertight || std::is_same_v<Block, KdTree::Block>);
     // The watertight test's form of the rays, prepared once per traversal.
-    [[maybe_unused]] const auto sheared = [&] {
-        if constexpr (kWatertight)
-            return prepare_watertight(rays);
-        else
-            return 0;
-    }();
+    struct NoSheared {};
+    using Sheared = std::conditional_t<kWatertight, WatertightPacket<Arch>, NoSheared>;
+    Sheared sheared[G];
+    if constexpr (kWatertight)
+        for (int g = 0; g < G; ++g)
+            sheared[g] = prepare_watertight(rays[g]);
 
     struct Entry {
-        F tnear, tfar, floor;
+        F tnear[G], tfar[G], floor[G];
         std::uint32_t node;
     };
     // At most one entry per tree level is pushed (kKdMaxDepth bounds the depth).
     Entry stack[kKdMaxDepth + 1];
     int top = 0;
 
-    Mask<Arch> active = alive;
     std::uint32_t index = 0;
     const auto count_visit = [&](std::uint64_t& what) {
         if constexpr (Count) {
             ++what;
-            counters.active_lane_steps += std::popcount(to_bitmask(active));
+            for (int g = 0; g < G; ++g)
+                counters.active_lane_steps += std::popcount(to_bitmask(active[g]));
         }
     };
     for (;;) {
@@ -135,23 +186,40 @@ Mask<Arch> traverse_kd_packet(std::span<const KdNode> nodes, std::span<const Blo
         if (!node.is_leaf()) {
             count_visit(counters.inner_steps);
             const int axis = node.axis();
-            const F d = (F(node.split()) - rays.org[axis]) * split_inv[axis];
-            const F near_end = d + slack[axis], far_start = d - slack[axis];
+            const F split(node.split());
+            // The lanes of all packets are or-ed first, so that a step takes one branch per
+            // side whatever G is.
+            F near_end[G], far_start[G];
+            Mask<Arch> near_lanes(false), far_lanes(false);
+            for (int g = 0; g < G; ++g) {
+                const F d = (split - rays[g].org[axis]) * terms[g].inv[axis];
+                near_end[g] = d + terms[g].slack[axis];
+                far_start[g] = d - terms[g].slack[axis];
+                near_lanes = near_lanes | and_not(active[g], near_end[g] < tnear[g]);
+                far_lanes = far_lanes | and_not(active[g], far_start[g] > tfar[g]);
+            }
+            const bool to_near = xsimd::any(near_lanes), to_far = xsimd::any(far_lanes);
             const bool below_first = ((octant >> axis) & 1u) == 0;
             const std::uint32_t near = below_first ? node.below_child() : node.below_child() + 1;
             const std::uint32_t far = below_first ? node.below_child() + 1 : node.below_child();
-            const bool to_near = xsimd::any(and_not(active, near_end < tnear));
-            const bool to_far = xsimd::any(and_not(active, far_start > tfar));
             if (to_near && to_far) {
-                // A NaN end (both d and the band overflow) keeps the whole range on both sides.
-                const F far_tnear = xsimd::select(far_start > tnear, far_start, tnear);
-                const F near_tfar = xsimd::select(near_end < tfar, near_end, tfar);
-                const Mask<Arch> far_lanes = active & (far_tnear <= tfar);
-                const F start = xsimd::select(far_lanes, far_tnear, inf);
-                const F floor = top > 0 ? std_min(start, stack[top - 1].floor) : start;
-                stack[top++] = {far_tnear, tfar, floor, far};
-                tfar = near_tfar;
-                active = active & (tnear <= tfar);
+                Entry& entry = stack[top];
+                for (int g = 0; g < G; ++g) {
+                    // A NaN end (both d and the band overflow) keeps the whole range on both
+                    // sides.
+                    const F far_tnear =
+                        xsimd::select(far_start[g] > tnear[g], far_start[g], tnear[g]);
+                    const F near_tfar = xsimd::select(near_end[g] < tfar[g], near_end[g], tfar[g]);
+                    const F start =
+                        xsimd::select(active[g] & (far_tnear <= tfar[g]), far_tnear, inf);
+                    entry.floor[g] = top > 0 ? std_min(start, stack[top - 1].floor[g]) : start;
+                    entry.tnear[g] = far_tnear;
+                    entry.tfar[g] = tfar[g];
+                    tfar[g] = near_tfar;
+                    active[g] = active[g] & (tnear[g] <= tfar[g]);
+                }
+                entry.node = far;
+                ++top;
                 index = near;
             } else {
                 index = to_far ? far : near;
@@ -163,61 +231,124 @@ Mask<Arch> traverse_kd_packet(std::span<const KdNode> nodes, std::span<const Blo
         const std::uint32_t end = node.first_block() + node.block_count();
         for (std::uint32_t b = node.first_block(); b < end; ++b) {
             const Block& block = blocks[b];
-            if constexpr (Count) {
-                const int real = block.count();
-                counters.triangle_tests += real;
-                counters.lane_triangle_tests +=
-                    static_cast<std::uint64_t>(real) * std::popcount(to_bitmask(active));
+            bool any_active = false;
+            for (int g = 0; g < G; ++g) {
+                if (xsimd::none(active[g])) continue;
+                if constexpr (Count) {
+                    const int real = block.count();
+                    counters.triangle_tests += real;
+                    counters.lane_triangle_tests +=
+                        static_cast<std::uint64_t>(real) * std::popcount(to_bitmask(active[g]));
+                }
+                Mask<Arch> hit;
+                if constexpr (kWatertight)
+                    hit = intersect_watertight_block<AnyHit>(sheared[g], active[g], block, hits[g]);
+                else
+                    hit = intersect_block<AnyHit>(rays[g], active[g], block, hits[g]);
+                found[g] = found[g] | hit;
+                if constexpr (AnyHit) {
+                    alive[g] = and_not(alive[g], hit);
+                    active[g] = and_not(active[g], hit);
+                    any_active = any_active || xsimd::any(active[g]);
+                }
             }
-            Mask<Arch> hit;
-            if constexpr (kWatertight)
-                hit = intersect_watertight_block<AnyHit>(sheared, active, block, hits);
-            else
-                hit = intersect_block<AnyHit>(rays, active, block, hits);
-            found = found | hit;
-            if constexpr (AnyHit) {
-                alive = and_not(alive, hit);
-                active = and_not(active, hit);
-                if (xsimd::none(active)) break;
+            if constexpr (AnyHit)
+                if (!any_active) break;
+        }
+        Mask<Arch> alive_lanes(false);
+        for (int g = 0; g < G; ++g) {
+            if constexpr (!AnyHit) {
+                // Finished: a hit no farther than every cell still on the stack.
+                const F floor = top > 0 ? stack[top - 1].floor[g] : inf;
+                alive[g] = and_not(alive[g], found[g] & (hits[g].t <= floor));
             }
+            alive_lanes = alive_lanes | alive[g];
         }
-        if constexpr (!AnyHit) {
-            // Finished: a hit no farther than every cell still on the stack.
-            const F floor = top > 0 ? stack[top - 1].floor : inf;
-            alive = and_not(alive, found & (hits.t <= floor));
-        }
-        if (xsimd::none(alive)) return found;
+        if (xsimd::none(alive_lanes)) return;
 
+        Mask<Arch> active_lanes(false);
         do {
-            if (top == 0) return found;
+            if (top == 0) return;
             --top;
-            tnear = stack[top].tnear;
-            tfar = stack[top].tfar;
+            for (int g = 0; g < G; ++g) {
+                tnear[g] = stack[top].tnear[g];
+                tfar[g] = stack[top].tfar[g];
+                active[g] = alive[g] & (tnear[g] <= tfar[g]) & (tnear[g] <= hits[g].t);
+                active_lanes = active_lanes | active[g];
+            }
             index = stack[top].node;
-            active = alive & (tnear <= tfar) & (tnear <= hits.t);
-        } while (xsimd::none(active));
+        } while (xsimd::none(active_lanes));
     }
 }
 
-/// traverse_kd_packet from the root over the leaf blocks of the tree's mode: the watertight
+/// traverse_kd_packets from the root over the leaf blocks of the tree's mode: the watertight
 /// blocks in the watertight mode, the projection blocks otherwise.
-template <bool AnyHit, bool Count, class Arch>
-Mask<Arch> traverse_kd_tree(const KdTree& tree, const RayPacket<Arch>& rays, std::uint32_t octant,
-                            HitPacket<Arch>& hits, PacketCounters& counters) {
+template <bool AnyHit, bool Count, int G, class Arch>
+void traverse_kd_tree(const KdTree& tree, const RayPacket<Arch>* rays, std::uint32_t octant,
+                      HitPacket<Arch>* hits, Mask<Arch>* found, PacketCounters& counters) {
     if (tree.watertight())
-        return traverse_kd_packet<AnyHit, Count>(tree.nodes(), tree.watertight_blocks(),
-                                                 tree.clip_bounds(), tree.coordinate_scale(), rays,
-                                                 octant, hits, counters);
-    return traverse_kd_packet<AnyHit, Count>(tree.nodes(), tree.blocks(), tree.clip_bounds(),
-                                             tree.coordinate_scale(), rays, octant, hits, counters);
+        traverse_kd_packets<AnyHit, Count, G>(tree.nodes(), tree.watertight_blocks(),
+                                              tree.clip_bounds(), tree.coordinate_scale(), rays,
+                                              octant, hits, found, counters);
+    else
+        traverse_kd_packets<AnyHit, Count, G>(tree.nodes(), tree.blocks(), tree.clip_bounds(),
+                                              tree.coordinate_scale(), rays, octant, hits, found,
+                                              counters);
 }
 
-/// Traces lanes `valid` of a W-wide memory packet with register packets of Arch's width:
-/// each register packet is split into sign-coherent groups (one per direction octant
-/// present) that are traversed one after the other. Closest hit: records hits the Embree way
-/// and returns the lanes hit. AnyHit: returns the occluded lanes (the packets are not
-/// written). Lanes with a zero direction are not traced (a defined miss); the box test
-/// rejects NaN/Inf origins and directions and empty or NaN windows.
+/// Adds one traversal's counters to `stats`.
+inline void add_counters(const PacketCounters& counters, PacketTraversalStats& stats) {
+    stats.packets += counters.inner_steps + counters.leaves > 0 ? 1 : 0;
+    stats.inner_steps += counters.inner_steps;
+    stats.leaves += counters.leaves;
+    stats.triangle_tests += counters.triangle_tests;
+    stats.lane_triangle_tests += counters.lane_triangle_tests;
+    stats.active_lane_steps += counters.active_lane_steps;
+}
+
+/// The active lanes of a register packet whose direction is not zero (a zero direction is a
+/// defined miss and is not traced).
+template <class Arch>
+[[gnu::always_inline]] inline void drop_zero_directions(RayPacket<Arch>& r) {
+    const Floats<Arch> zero(0.0f);
+    narrow(r.active, (r.dir[0] != zero) | (r.dir[1] != zero) | (r.dir[2] != zero));
+}
+
+/// Traces the active lanes of one register packet, split into sign-coherent groups (one per
+/// direction octant present) traversed one after the other. Returns the lanes hit (closest
+/// hit, `h` updated) or occluded (AnyHit).
+template <bool AnyHit, bool Count, class Arch>
+Mask<Arch> trace_register_packet(const KdTree& tree, RayPacket<Arch>& r, HitPacket<Arch>& h,
+                                 PacketTraversalStats* stats) {
+    const std::uint32_t lanes = to_bitmask(r.active);
+    const std::uint32_t negative[3] = {sign_bits<Arch>(r.dir[0]), sign_bits<Arch>(r.dir[1]),
+                                       sign_bits<Arch>(r.dir[2])};
+    Mask<Arch> found(false);
+    for (std::uint32_t remaining = lanes; remaining != 0;) {
+        // The octant of the lowest remaining lane, and every lane that shares it.
+        const int lane = std::countr_zero(remaining);
+        std::uint32_t octant = 0, group = remaining;
+        for (int a = 0; a < 3; ++a) {
+            const bool neg = (negative[a] >> lane) & 1u;
+            octant |= std::uint32_t{neg} << a;
+            group &= neg ? negative[a] : ~negative[a];
+        }
+        remaining &= ~group;
+        r.active = from_bitmask<Arch>(group);
+        PacketCounters counters;
+        Mask<Arch> group_found;
+        traverse_kd_tree<AnyHit, Count, 1>(tree, &r, octant, &h, &group_found, counters);
+        found = found | group_found;
+        if constexpr (Count) add_counters(counters, *stats);
+    }
+    return found;
+}
+
+/// Traces lanes `valid` of a W-wide memory packet with register packets of Arch's width
+/// (trace_register_packet on each). Closest hit: records hits the Embree way and returns the
+/// lanes hit. AnyHit: returns the occluded lanes (the packets are not written). Lanes with a
+/// zero direction are not traced (a defined miss); the box test rejects NaN/Inf origins and
+/// directions and empty or NaN windows.
 template <bool AnyHit, bool Count, class Arch, int W>
 std::uint32_t trace_memory_packet(const KdTree& tree, kdpack::RayPacket<W>& rays,
                                   kdpack::HitPacket<W>* hits, std::uint32_t valid,
@@ -229,43 +360,87 @@ std::uint32_t trace_memory_packet(const KdTree& tree, kdpack::RayPacket<W>& rays
     for (int first = 0; first < W; first += N) {
         if (((valid >> first) & first_lanes(N)) == 0) continue;
         RayPacket<Arch> r = load_rays<Arch>(rays, valid, first);
-        const Floats<Arch> zero(0.0f);
-        narrow(r.active, (r.dir[0] != zero) | (r.dir[1] != zero) | (r.dir[2] != zero));
+        drop_zero_directions(r);
         const std::uint32_t lanes = to_bitmask(r.active);
         if constexpr (Count) stats->rays += std::popcount(lanes);
         if (lanes == 0) continue;
         HitPacket<Arch> h = HitPacket<Arch>::none();
         if constexpr (!AnyHit) h = load_hits<Arch>(rays, *hits, first);
-
-        const std::uint32_t negative[3] = {sign_bits<Arch>(r.dir[0]), sign_bits<Arch>(r.dir[1]),
-                                           sign_bits<Arch>(r.dir[2])};
-        Mask<Arch> found(false);
-        for (std::uint32_t remaining = lanes; remaining != 0;) {
-            // The octant of the lowest remaining lane, and every lane that shares it.
-            const int lane = std::countr_zero(remaining);
-            std::uint32_t octant = 0, group = remaining;
-            for (int a = 0; a < 3; ++a) {
-                const bool neg = (negative[a] >> lane) & 1u;
-                octant |= std::uint32_t{neg} << a;
-                group &= neg ? negative[a] : ~negative[a];
-            }
-            remaining &= ~group;
-            r.active = from_bitmask<Arch>(group);
-            PacketCounters counters;
-            found = found | traverse_kd_tree<AnyHit, Count>(tree, r, octant, h, counters);
-            if constexpr (Count) {
-                stats->packets += counters.inner_steps + counters.leaves > 0 ? 1 : 0;
-                stats->inner_steps += counters.inner_steps;
-                stats->leaves += counters.leaves;
-                stats->triangle_tests += counters.triangle_tests;
-                stats->lane_triangle_tests += counters.lane_triangle_tests;
-                stats->active_lane_steps += counters.active_lane_steps;
-            }
-        }
+        const Mask<Arch> found = trace_register_packet<AnyHit, Count>(tree, r, h, stats);
         if constexpr (!AnyHit) store_hits(h, found, rays, *hits, first);
         result |= to_bitmask(found) << first;
     }
     return result;
+}
+
+/// Traces `count` W-wide memory packets (count * W <= kGroupRays), lanes valid[m] of rays[m],
+/// as one group of register packets when all their traced lanes share one direction octant
+/// (traverse_kd_packets with G = kGroupRays / width: camera rays of an 8 x 8 pixel block),
+/// and register packet by register packet otherwise (trace_register_packet). result[m] gets
+/// the lanes of packet m hit (closest hit, written the Embree way into rays[m], hits[m]) or
+/// occluded (AnyHit: hits is null and the packets are not written). Lanes as in
+/// trace_memory_packet.
+template <bool AnyHit, bool Count, class Arch, int W>
+void trace_memory_group(const KdTree& tree, kdpack::RayPacket<W>* rays, kdpack::HitPacket<W>* hits,
+                        const std::uint32_t* valid, int count, std::uint32_t* result,
+                        PacketTraversalStats* stats) {
+    constexpr int N = kWidthOf<Arch>;
+    constexpr int R = W / N;
+    constexpr int G = kGroupRays / N;
+    static_assert(W % N == 0 && kGroupRays % W == 0);
+    for (int m = 0; m < count; ++m)
+        result[m] = 0;
+    if (tree.blocks().empty()) return;
+    RayPacket<Arch> r[G];
+    HitPacket<Arch> h[G];
+    Mask<Arch> found[G];
+    // Per axis: every traced lane's direction negative / non-negative so far.
+    bool all_negative[3] = {true, true, true}, all_positive[3] = {true, true, true};
+    bool any_lane = false;
+    const int used = count * R;
+    for (int i = 0; i < used; ++i) {
+        const int m = i / R, first = (i % R) * N;
+        r[i] = load_rays<Arch>(rays[m], valid[m], first);
+        drop_zero_directions(r[i]);
+        const std::uint32_t lanes = to_bitmask(r[i].active);
+        if constexpr (Count) stats->rays += std::popcount(lanes);
+        any_lane = any_lane || lanes != 0;
+        h[i] = HitPacket<Arch>::none();
+        if constexpr (!AnyHit) h[i] = load_hits<Arch>(rays[m], hits[m], first);
+        for (int a = 0; a < 3; ++a) {
+            const std::uint32_t negative = sign_bits<Arch>(r[i].dir[a]) & lanes;
+            all_negative[a] = all_negative[a] && negative == lanes;
+            all_positive[a] = all_positive[a] && negative == 0;
+        }
+    }
+    if (!any_lane) return;
+    bool coherent = true;
+    std::uint32_t octant = 0;
+    for (int a = 0; a < 3; ++a) {
+        coherent = coherent && (all_negative[a] || all_positive[a]);
+        octant |= std::uint32_t{all_negative[a]} << a;
+    }
+    if (coherent) {
+        // The unused register packets of a short group copy a used one, with no active lane.
+        for (int i = used; i < G; ++i) {
+            r[i] = r[0];
+            r[i].active = Mask<Arch>(false);
+            h[i] = h[0];
+        }
+        PacketCounters counters;
+        traverse_kd_tree<AnyHit, Count, G>(tree, r, octant, h, found, counters);
+        if constexpr (Count) add_counters(counters, *stats);
+    } else {
+        for (int i = 0; i < used; ++i)
+            found[i] = xsimd::any(r[i].active)
+                           ? trace_register_packet<AnyHit, Count>(tree, r[i], h[i], stats)
+                           : Mask<Arch>(false);
+    }
+    for (int i = 0; i < used; ++i) {
+        const int m = i / R, first = (i % R) * N;
+        if constexpr (!AnyHit) store_hits(h[i], found[i], rays[m], hits[m], first);
+        result[m] |= to_bitmask(found[i]) << first;
+    }
 }
 
 } // namespace kdpack::simd

@@ -85,6 +85,11 @@ struct PacketTracer;
 /// const, thread-safe, never allocates and never throws (except for the stream calls'
 /// argument check at entry). Rays with a NaN/Inf origin or direction, a zero direction or an
 /// empty/NaN window miss.
+/// Rays a group query traces as one: consecutive packets of a group are traversed together,
+/// kGroupRays rays at a time (e.g. 4 packets of 16, an 8 x 8 pixel block of a tile in Morton
+/// order), when their directions share one octant (docs/traversal.md, "Group traversal").
+inline constexpr int kGroupRays = 64;
+
 class Scene {
   public:
     /// An empty scene: every ray misses. Its isa() is Isa::scalar.
@@ -133,11 +138,13 @@ class Scene {
 
     /// Closest hits of a group of W-wide packets, e.g. a 16 x 16 pixel tile as 16 packets of
     /// 16 (the entry point for large coherent packets): lane i of rays[m] is traced iff
-    /// valid[m * W + i] != 0; results and untouched lanes exactly as intersect() on each
-    /// packet with its W flags. The packets are traced one by one: the group traversals
-    /// measured so far were slower (docs/performance-log.md, "Coherent rays"). Throws
-    /// kdpack::Error (invalid_argument) unless hits.size() == rays.size() and
-    /// valid.size() == W * rays.size().
+    /// valid[m * W + i] != 0. Every run of kGroupRays / W consecutive packets whose traced
+    /// lanes share one direction octant walks the tree as one (a node is visited when any of
+    /// its rays needs it); other runs are traced packet by packet. Each lane gets the hit of
+    /// intersect() on its packet (the same t bit for bit; on an exact tie between triangles
+    /// at that t, either one), and untouched lanes stay untouched. Throws kdpack::Error
+    /// (invalid_argument) unless hits.size() == rays.size() and valid.size() == W *
+    /// rays.size().
     template <int W>
     void intersect(std::span<RayPacket<W>> rays, std::span<HitPacket<W>> hits,
                    std::span<const int> valid) const;

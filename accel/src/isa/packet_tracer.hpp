@@ -22,6 +22,10 @@ template <bool AnyHit, bool Count, class Arch, int W>
 std::uint32_t trace_memory_packet(const KdTree& tree, kdpack::RayPacket<W>& rays,
                                   kdpack::HitPacket<W>* hits, std::uint32_t valid,
                                   PacketTraversalStats* stats);
+template <bool AnyHit, bool Count, class Arch, int W>
+void trace_memory_group(const KdTree& tree, kdpack::RayPacket<W>* rays, kdpack::HitPacket<W>* hits,
+                        const std::uint32_t* valid, int count, std::uint32_t* result,
+                        PacketTraversalStats* stats);
 } // namespace kdpack::simd
 
 namespace kdpack::detail {
@@ -35,19 +39,41 @@ struct PacketTracer {
     /// (non-null) when KdTree::kStatsEnabled, and are the plain forms otherwise.
     using Trace = std::uint32_t (*)(const KdTree& tree, RayPacket<W>& rays, HitPacket<W>* hits,
                                     std::uint32_t valid, PacketTraversalStats* stats);
+    /// Traces `count` packets (count * W <= kGroupRays) as one group: rays[m] with lanes
+    /// valid[m], result[m] its lanes hit (`hits` non-null) or occluded (`hits` null), as
+    /// Trace on each packet.
+    using TraceGroup = void (*)(const KdTree& tree, RayPacket<W>* rays, HitPacket<W>* hits,
+                                const std::uint32_t* valid, int count, std::uint32_t* result,
+                                PacketTraversalStats* stats);
     Isa isa;
     Trace intersect, occluded, intersect_counted, occluded_counted;
+    TraceGroup group_intersect, group_occluded, group_intersect_counted, group_occluded_counted;
 };
+
+/// A TraceGroup that traces the packets one by one with `TracePacket` (the scalar fallback).
+template <auto TracePacket, int W>
+void trace_one_by_one(const KdTree& tree, RayPacket<W>* rays, HitPacket<W>* hits,
+                      const std::uint32_t* valid, int count, std::uint32_t* result,
+                      PacketTraversalStats* stats) {
+    for (int m = 0; m < count; ++m)
+        result[m] = TracePacket(tree, rays[m], hits ? &hits[m] : nullptr, valid[m], stats);
+}
 
 /// The table of Arch's instantiations for W-wide memory packets.
 template <class Arch, int W>
 constexpr PacketTracer<W> make_packet_tracer(Isa isa) {
+    using simd::trace_memory_group;
     using simd::trace_memory_packet;
     constexpr bool kCount = KdTree::kStatsEnabled;
-    return {isa, &trace_memory_packet<false, false, Arch, W>,
+    return {isa,
+            &trace_memory_packet<false, false, Arch, W>,
             &trace_memory_packet<true, false, Arch, W>,
             &trace_memory_packet<false, kCount, Arch, W>,
-            &trace_memory_packet<true, kCount, Arch, W>};
+            &trace_memory_packet<true, kCount, Arch, W>,
+            &trace_memory_group<false, false, Arch, W>,
+            &trace_memory_group<true, false, Arch, W>,
+            &trace_memory_group<false, kCount, Arch, W>,
+            &trace_memory_group<true, kCount, Arch, W>};
 }
 
 namespace sse4 {
