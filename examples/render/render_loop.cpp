@@ -21,7 +21,17 @@ constexpr int kTile = 16;                               // a tile is 16 x 16 pix
 constexpr int kBlocksPerRow = kTile / kBlock;           // 4
 constexpr int kPackets = kBlocksPerRow * kBlocksPerRow; // 16 packets per tile
 constexpr int kTilePixels = kTile * kTile;
-static_assert(kBlock * kBlock == kPacketWidth);
+static_assert(kBlock * kBlock == kPacketWidth && kPackets == 16);
+
+// The 4 x 4 block of packet p inside its tile, in Morton order (bits of p: x0 y0 x1 y1), so
+// that every 4 consecutive packets are an 8 x 8 pixel block: the rays Scene's group query
+// traces as one (kdpack::kGroupRays).
+constexpr int block_x(int p) {
+    return ((p & 1) | ((p >> 1) & 2)) * kBlock;
+}
+constexpr int block_y(int p) {
+    return (((p >> 1) & 1) | ((p >> 2) & 2)) * kBlock;
+}
 
 // Seeds of the per-pixel random streams: one for the pixel jitter, one for the AO rays, so
 // that both backends draw exactly the same numbers for the same pixel and sample.
@@ -76,8 +86,8 @@ void TileRenderer::trace_primary(const TileRect& tile, int sample) {
         PrimaryPacket& rays = scratch_.packets[p];
         clear_hits(scratch_.hits[p]);
         for (int lane = 0; lane < kPacketWidth; ++lane) {
-            const int x = tile.x0 + (p % kBlocksPerRow) * kBlock + lane % kBlock;
-            const int y = tile.y0 + (p / kBlocksPerRow) * kBlock + lane / kBlock;
+            const int x = tile.x0 + block_x(p) + lane % kBlock;
+            const int y = tile.y0 + block_y(p) + lane / kBlock;
             const bool inside = x < tile.x1 && y < tile.y1;
             scratch_.masks[p][lane] = inside ? -1 : 0;
             float jx = 0.5f, jy = 0.5f;
@@ -103,8 +113,8 @@ void TileRenderer::shade_hits(const TileRect& tile, int sample) {
     for (int p = 0; p < kPackets; ++p) {
         for (int lane = 0; lane < kPacketWidth; ++lane) {
             if (scratch_.masks[p][lane] == 0) continue;
-            const int lx = (p % kBlocksPerRow) * kBlock + lane % kBlock;
-            const int ly = (p / kBlocksPerRow) * kBlock + lane / kBlock;
+            const int lx = block_x(p) + lane % kBlock;
+            const int ly = block_y(p) + lane / kBlock;
             const int x = tile.x0 + lx, y = tile.y0 + ly;
             const int local = ly * kTile + lx;
             const Ray ray = ray_at(scratch_.packets[p], lane);
