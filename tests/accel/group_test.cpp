@@ -4,11 +4,13 @@
 // true tie), on a sample the exhaustive reference's, and their occlusion; inactive lanes
 // stay untouched bit for bit. For every ISA this CPU runs, W = 4, 8, 16, groups of one tile
 // (256 rays), of a few packets and of several tiles; ray sets: coherent camera tiles from
-// outside and inside, mixed-sign random rays, rays lying in split planes; all and random
-// partial masks.
+// outside and inside (also with random partial masks, and with bad lanes: NaN and infinite
+// origins, zero directions, empty windows), mixed-sign random rays, rays lying in split
+// planes; all and random partial masks.
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -118,6 +120,29 @@ Tally check_groups(const Scene& scene, const BruteForce& reference, std::span<co
     return tally;
 }
 
+/// `rays` with every 5th ray made bad without leaving its direction's octant (a NaN or an
+/// infinite origin coordinate, a window with tmax < tmin) or given a zero direction: those
+/// lanes must miss inside groups that stay sign-coherent, so the group traversal sees them.
+std::vector<Ray> with_bad_lanes(std::vector<Ray> rays) {
+    for (std::size_t i = 3; i < rays.size(); i += 5) {
+        switch (i % 4) {
+        case 0:
+            rays[i].origin.x = std::numeric_limits<float>::quiet_NaN();
+            break;
+        case 1:
+            rays[i].origin.y = kInfinity;
+            break;
+        case 2:
+            rays[i].direction = Vec3{};
+            break;
+        default:
+            rays[i].tmax = rays[i].tmin - 1.0f;
+            break;
+        }
+    }
+    return rays;
+}
+
 template <int W>
 void check_width(const std::string& name, const Scene& scene, const BruteForce& reference) {
     const std::string label =
@@ -130,6 +155,7 @@ void check_width(const std::string& name, const Scene& scene, const BruteForce& 
         camera_rays(center + Vec3{0.4f, 0.5f, 1.1f} * radius, center, 16, 16, 4);
     const std::vector<Ray> inside = camera_rays(center + Vec3{0.01f, -0.02f, 0.03f} * radius,
                                                 center + Vec3{1, 0.2f, 0.1f}, 16, 16, 4);
+    const std::vector<Ray> bad = with_bad_lanes(outside);
     const std::vector<Ray> mixed = test::random_rays(box, 2048, 91);
     const std::vector<Ray> planes = split_plane_rays(scene, 512, 92, 8);
     const std::size_t tile = 256 / W;
@@ -145,6 +171,10 @@ void check_width(const std::string& name, const Scene& scene, const BruteForce& 
             check_groups<W>(scene, reference, mixed, group, Masks::random, label + " partial" + g);
         const Tally e =
             check_groups<W>(scene, reference, planes, group, Masks::all, label + " planes" + g);
+        const Tally f = check_groups<W>(scene, reference, outside, group, Masks::random,
+                                        label + " camera partial" + g);
+        const Tally h = check_groups<W>(scene, reference, bad, group, Masks::all,
+                                        label + " camera bad lanes" + g);
         // The comparisons are only meaningful if both hits and misses occur.
         EXPECT_GT(a.hits, a.lanes / 20);
         EXPECT_GT(b.hits, b.lanes / 20);
@@ -152,6 +182,10 @@ void check_width(const std::string& name, const Scene& scene, const BruteForce& 
         EXPECT_LT(c.hits, c.lanes);
         EXPECT_LT(d.lanes, c.lanes);
         EXPECT_GT(e.lanes, 0u);
+        EXPECT_LT(f.lanes, a.lanes);
+        EXPECT_GT(f.hits, f.lanes / 20);
+        EXPECT_GT(h.hits, h.lanes / 20);
+        EXPECT_LT(h.hits, a.hits); // the bad lanes that replaced hits miss
     }
 }
 
