@@ -1,6 +1,7 @@
 // kdpack-traversal-stats: what packet traversal does and costs on real scenes
 // (docs/traversal.md). For each scene it traces primary camera rays as single rays and as
-// 4-, 8- and 16-wide packets (2x2, 4x2, 4x4 pixel blocks) and prints
+// 4-, 8- and 16-wide packets (2x2, 4x2, 4x4 pixel blocks) and as groups of four 16-wide
+// packets (8x8 pixel blocks, the group query) and prints
 //   - with KDPACK_STATS=ON: inner steps, leaves and triangle tests per ray and the average
 //     number of active lanes per visited node;
 //   - always: single-thread Mrays/s (per second of thread CPU time, median of --reps) of single
@@ -78,18 +79,22 @@ Options parse(int argc, char** argv) {
 
 /// Primary rays of a size x size image from support's per-scene view table, grouped as
 /// W-ray pixel blocks (W = 1, 4, 8, 16: 1x1, 2x2, 4x2, 4x4) in row-major block order, so
-/// consecutive runs of W are packets.
+/// consecutive runs of W are packets. W = 64: 8x8 blocks in row-major order, each as its
+/// four 4x4 packets in Morton order (runs of 64 are the group queries' groups).
 std::vector<Ray> primary_rays(const tools::View& view, int size, int w) {
-    const int bw = w == 1 ? 1 : (w == 4 ? 2 : 4), bh = w / bw;
+    const int bw = w == 1 ? 1 : (w == 4 ? 2 : (w == 64 ? 8 : 4)), bh = w / bw;
+    const int sub = w == 64 ? 4 : bw; // the packet's block inside a W = 64 group
     const tools::PinholeCamera camera(view, 1.0f);
     const std::size_t n = static_cast<std::size_t>(size);
     std::vector<Ray> rays;
     rays.reserve(n * n);
     for (int by = 0; by < size; by += bh)
         for (int bx = 0; bx < size; bx += bw)
-            for (int y = by; y < by + bh; ++y)
-                for (int x = bx; x < bx + bw; ++x)
-                    rays.push_back(camera.pixel_ray(x, y, n, n));
+            for (int sy = by; sy < by + bh; sy += sub)
+                for (int sx = bx; sx < bx + bw; sx += sub)
+                    for (int y = sy; y < sy + std::min(sub, bh); ++y)
+                        for (int x = sx; x < sx + sub; ++x)
+                            rays.push_back(camera.pixel_ray(x, y, n, n));
     return rays;
 }
 
@@ -151,6 +156,36 @@ Results trace_packets(const Scene& scene, const std::vector<Ray>& rays,
             scene.intersect(p, h, valid);
         for (int i = 0; i < n; ++i)
             out[base + i] = h.prim_id[i] == kInvalidPrim ? Hit{} : hit_at(p, h, i);
+    }
+    return out;
+}
+
+/// The group query on runs of kGroupRays rays (kGroupRays / W packets of W).
+template <int W>
+Results trace_groups(const Scene& scene, const std::vector<Ray>& rays,
+                     PacketTraversalStats* stats) {
+    constexpr std::size_t kPackets = kGroupRays / W;
+    Results out(rays.size());
+    std::vector<RayPacket<W>> p(kPackets);
+    std::vector<HitPacket<W>> h(kPackets);
+    std::vector<int> valid(kGroupRays);
+    for (std::size_t base = 0; base < rays.size(); base += kGroupRays) {
+        const std::size_t n = std::min<std::size_t>(kGroupRays, rays.size() - base);
+        for (std::size_t i = 0; i < std::size_t(kGroupRays); ++i) {
+            valid[i] = i < n ? -1 : 0;
+            if (i < n) set_ray(p[i / W], static_cast<int>(i % W), rays[base + i]);
+        }
+        for (HitPacket<W>& hits : h)
+            clear_hits(hits);
+        if (stats)
+            scene.intersect<W>(std::span(p), std::span(h), valid, *stats);
+        else
+            scene.intersect<W>(std::span(p), std::span(h), valid);
+        for (std::size_t i = 0; i < n; ++i) {
+            const int lane = static_cast<int>(i % W);
+            out[base + i] =
+                h[i / W].prim_id[lane] == kInvalidPrim ? Hit{} : hit_at(p[i / W], h[i / W], lane);
+        }
     }
     return out;
 }
@@ -260,6 +295,9 @@ void run_scene(const std::string& arg, const Options& options) {
         print_stats_row("packet4", s4, 4);
         print_stats_row("packet8", s8, 8);
         print_stats_row("packet16", s16, 16);
+        PacketTraversalStats g16;
+        trace_groups<16>(scene, primary_rays(view, options.size, 64), &g16);
+        print_stats_row("group16", g16, kGroupRays);
         std::printf("\n(KDPACK_STATS build: the timings below include the counting.)\n");
     }
 
@@ -275,14 +313,14 @@ void run_scene(const std::string& arg, const Options& options) {
     print_octants<16>(diffuse);
 
     std::printf("\nSingle-thread Mrays/s (thread CPU time, median of %d):\n\n"
-                "| rays | single | packet4 | packet8 | packet16 | stream |\n"
-                "|---|---|---|---|---|---|\n",
+                "| rays | single | packet4 | packet8 | packet16 | group16 | stream |\n"
+                "|---|---|---|---|---|---|---|\n",
                 options.reps);
     const auto row = [&](const char* name, const std::vector<Ray>& r4, const std::vector<Ray>& r8,
-                         const std::vector<Ray>& r16) {
+                         const std::vector<Ray>& r16, const std::vector<Ray>& r64) {
         const int reps = options.reps;
         const Results ref4 = trace_single(scene, r4), ref8 = trace_single(scene, r8),
-                      ref16 = trace_single(scene, r16);
+                      ref16 = trace_single(scene, r16), ref64 = trace_single(scene, r64);
         const double single = mrays_per_s("single", r16.size(), reps, ref16,
                                           [&] { return trace_single(scene, r16); });
         const double p4 = mrays_per_s("packet4", r4.size(), reps, ref4,
@@ -291,15 +329,17 @@ void run_scene(const std::string& arg, const Options& options) {
                                       [&] { return trace_packets<8>(scene, r8, nullptr); });
         const double p16 = mrays_per_s("packet16", r16.size(), reps, ref16,
                                        [&] { return trace_packets<16>(scene, r16, nullptr); });
+        const double g16 = mrays_per_s("group16", r64.size(), reps, ref64,
+                                       [&] { return trace_groups<16>(scene, r64, nullptr); });
         const double stream = mrays_per_s("stream", r16.size(), reps, ref16,
                                           [&] { return trace_stream(scene, r16); });
-        std::printf("| %s | %.2f | %.2f | %.2f | %.2f | %.2f |\n", name, single, p4, p8, p16,
-                    stream);
+        std::printf("| %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f |\n", name, single, p4, p8, p16,
+                    g16, stream);
     };
     row("primary", primary_rays(view, options.size, 4), primary_rays(view, options.size, 8),
-        primary16);
-    row("diffuse, pixel order", diffuse, diffuse, diffuse);
-    row("diffuse, shuffled", shuffled, shuffled, shuffled);
+        primary16, primary_rays(view, options.size, 64));
+    row("diffuse, pixel order", diffuse, diffuse, diffuse, diffuse);
+    row("diffuse, shuffled", shuffled, shuffled, shuffled, shuffled);
 }
 
 } // namespace
