@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -120,26 +119,12 @@ Tally check_groups(const Scene& scene, const BruteForce& reference, std::span<co
     return tally;
 }
 
-/// `rays` with every 5th ray made bad without leaving its direction's octant (a NaN or an
-/// infinite origin coordinate, a window with tmax < tmin) or given a zero direction: those
-/// lanes must miss inside groups that stay sign-coherent, so the group traversal sees them.
+/// `rays` with every 5th ray spoiled (test::spoil: NaN and infinite origins and empty windows
+/// keep the octant; zero directions are dropped before the octant test): those lanes must
+/// miss inside groups that stay sign-coherent, so the group traversal sees them.
 std::vector<Ray> with_bad_lanes(std::vector<Ray> rays) {
-    for (std::size_t i = 3; i < rays.size(); i += 5) {
-        switch (i % 4) {
-        case 0:
-            rays[i].origin.x = std::numeric_limits<float>::quiet_NaN();
-            break;
-        case 1:
-            rays[i].origin.y = kInfinity;
-            break;
-        case 2:
-            rays[i].direction = Vec3{};
-            break;
-        default:
-            rays[i].tmax = rays[i].tmin - 1.0f;
-            break;
-        }
-    }
+    for (std::size_t i = 3; i < rays.size(); i += 5)
+        test::spoil(rays[i], i);
     return rays;
 }
 

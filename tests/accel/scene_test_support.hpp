@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstring>
+#include <limits>
 #include <random>
 #include <utility>
 #include <vector>
@@ -101,6 +102,26 @@ inline std::vector<Ray> split_plane_rays(const Scene& scene, std::size_t count, 
         }
     }
     return rays;
+}
+
+/// Makes `ray` one of four bad rays every query must miss, without changing its direction's
+/// octant unless it zeroes the direction: kind % 4 = 0 a NaN origin coordinate, 1 an infinite
+/// one, 2 a zero direction, 3 an empty window (tmax < tmin).
+inline void spoil(Ray& ray, std::size_t kind) {
+    switch (kind % 4) {
+    case 0:
+        ray.origin.x = std::numeric_limits<float>::quiet_NaN();
+        break;
+    case 1:
+        ray.origin.y = kInfinity;
+        break;
+    case 2:
+        ray.direction = Vec3{};
+        break;
+    default:
+        ray.tmax = ray.tmin - 1.0f;
+        break;
+    }
 }
 
 /// Fills every field of a packet pair with a recognisable pattern, so that any write to an

@@ -23,20 +23,8 @@ using test::BruteForce;
 /// Mixed rays (outside, inside, axis-parallel, lines, windows) plus a few bad ones, shuffled.
 std::vector<Ray> shuffled_rays(const Box3& box, std::size_t count, std::uint32_t seed) {
     std::vector<Ray> rays = test::random_rays(box, count, seed);
-    const float nan = std::numeric_limits<float>::quiet_NaN();
-    for (std::size_t i = 7; i < rays.size(); i += 101) {
-        switch (i % 3) {
-        case 0:
-            rays[i].origin.x = nan;
-            break;
-        case 1:
-            rays[i].direction = Vec3{};
-            break;
-        default:
-            rays[i].tmin = rays[i].tmax + 1.0f;
-            break;
-        }
-    }
+    for (std::size_t i = 7; i < rays.size(); i += 101)
+        test::spoil(rays[i], i);
     std::mt19937 rng(seed);
     std::shuffle(rays.begin(), rays.end(), rng);
     return rays;
