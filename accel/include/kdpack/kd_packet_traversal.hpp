@@ -104,7 +104,8 @@ template <class Arch>
 }
 
 /// The largest |origin| component over the active lanes with a finite origin (NaN/Inf
-/// origins are rejected by the box test anyway).
+/// origins are rejected by the box test anyway). The values compared are never NaN, so a
+/// compare does what std::fmax would, without its libm call (as in kd_traverse.cpp).
 template <class Arch>
 [[gnu::always_inline]] inline float largest_origin(const RayPacket<Arch>& rays) {
     using F = Floats<Arch>;
@@ -112,8 +113,8 @@ template <class Arch>
     float largest = 0.0f;
     for (int a = 0; a < 3; ++a) {
         const F o = xsimd::abs(rays.org[a]);
-        largest =
-            std::fmax(largest, reduce_max(xsimd::select(rays.active & (o < inf), o, F(0.0f))));
+        const float m = reduce_max(xsimd::select(rays.active & (o < inf), o, F(0.0f)));
+        largest = m > largest ? m : largest;
     }
     return largest;
 }
@@ -138,8 +139,10 @@ void traverse_kd_packets(std::span<const KdNode> nodes, std::span<const Block> b
     // The scene box grown by the widest split band of the active lanes (kd_traverse.cpp grows
     // it by the ray's own band; a wider box only adds empty space around the scene).
     float widest_origin = 0.0f;
-    for (int g = 0; g < G; ++g)
-        widest_origin = std::fmax(widest_origin, largest_origin(rays[g]));
+    for (int g = 0; g < G; ++g) {
+        const float o = largest_origin(rays[g]);
+        widest_origin = o > widest_origin ? o : widest_origin;
+    }
     const Box3 box = bounds.grown(kSplitBand * (scale + widest_origin));
     // Per packet: `alive`, lanes still searching; `active`, alive lanes whose ray crosses the
     // current cell.
