@@ -3,10 +3,12 @@
 // The stream is cut into chunks of kChunk rays. Each chunk is sorted (LSD radix sort) by a
 // 30-bit key: the direction octant, then the Morton code of the origin on a 512^3 grid over
 // the scene box. Runs of up to W consecutive sorted rays of one octant (W = the ISA's native
-// width) are traced as sign-coherent packets, and each lane's result is written to its ray's
-// input index, so results come back in input order whatever the input order was. The octant
-// is what packet traversal needs; the origin order makes packets of rays that start close
-// together, which is what incoherent (shuffled, secondary) input lacks.
+// width) become sign-coherent packets; up to kGroupRays / W consecutive packets of one octant
+// are traced as one group (the group traversal, kd_packet_traversal.hpp), and each lane's
+// result is written to its ray's input index, so results come back in input order whatever
+// the input order was. The octant is what packet traversal needs; the origin order makes
+// packets of rays that start close together, which is what incoherent (shuffled, secondary)
+// input lacks.
 // Scratch: per thread, grown once to the chunk size (thread_local), so a stream call does not
 // allocate after a thread's first call and concurrent calls share nothing.
 // docs/traversal.md has the measurements behind the key and the chunk size.
