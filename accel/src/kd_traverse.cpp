@@ -11,12 +11,15 @@
 //
 // Split band (kSplitBand, kd_tree.hpp; docs/kdtree.md, "Robustness"): at a split the ray's
 // range is not cut exactly at t_plane: the near child gets [tmin, t_plane + s] and the far
-// child [t_plane - s, tmax], s = band / |D_axis|, band = kSplitBand * (coordinate scale +
-// max |O|). A ray passing within rounding of a cell's edge or corner thus visits the cell, and
-// a ray lying in (or parallel to and near) a split plane visits both children over its whole
-// range. D_axis = 0 uses the finite 1/D = +-kParallelInverse, so that needs no special case.
+// child [t_plane - s, tmax], s = band / |D_axis|, band = kSplitBand * (max |O| + max |D| *
+// |t_plane|), 4 ulps of the largest coordinate of the point where the ray meets the plane (a
+// bound of it), not of the whole scene: a large triangle elsewhere (a ground plane) does not
+// widen the cells of a small model. A ray passing within rounding of a cell's edge or
+// corner thus visits the cell, and a ray lying in (or parallel to and near) a split plane
+// visits both children over its whole range. The band is added to split - O before the
+// division by D, so D = 0 (1/D = +-inf) needs no special case.
 // The packet traversal (kd_packet_traversal.hpp) makes the same decisions.
-//
+
 // Leaves run the projection test on blocks_ or, in the watertight mode, the watertight test
 // on watertight_blocks_ (same block indices): a template parameter, chosen once per ray.
 //
@@ -66,21 +69,23 @@ bool KdTree::traverse(const Ray& ray, Hit& hit, KdTraversalStats* stats) const {
     // The ray in the watertight test's form, prepared once (unused by the projection test).
     const WatertightRay sheared = Watertight ? prepare_watertight(ray) : WatertightRay{};
     const Vec3 inv_dir{1.0f / ray.direction.x, 1.0f / ray.direction.y, 1.0f / ray.direction.z};
-    const float band =
-        kSplitBand *
-        (coordinate_scale_ +
-         std::max({std::fabs(ray.origin.x), std::fabs(ray.origin.y), std::fabs(ray.origin.z)}));
-    // The scene box is grown by the band as well: seen from an origin much farther out than
-    // the scene is wide (a tiny scene), the slab distances round by more than the box's width
-    // and the exact box's interval can come out empty.
-    const Interval range = kdpack::intersect(clip_bounds_.grown(band), ray, inv_dir);
+    const float origin =
+        std::max({std::fabs(ray.origin.x), std::fabs(ray.origin.y), std::fabs(ray.origin.z)});
+    // The scene box is grown by the band of its own faces: seen from an origin much farther
+    // out than the scene is wide (a tiny scene), the slab distances round by more than the
+    // box's width and the exact box's interval can come out empty.
+    const float box_band = kSplitBand * (coordinate_scale_ + origin);
+    const Interval range = kdpack::intersect(clip_bounds_.grown(box_band), ray, inv_dir);
     if (range.empty()) return false;
-    // Per axis: the split distances' 1/D (finite, see above) and the band in t.
-    float split_inv[3], slack[3];
+    // Per axis, the band as a position offset towards the far side:
+    // sign(1/D) * kSplitBand * (max |O| + max |D| * |t|) = constant + per_t * |t| (kd_tree.hpp).
+    const float reach_scale = std::max(
+        {std::fabs(ray.direction.x), std::fabs(ray.direction.y), std::fabs(ray.direction.z)});
+    float per_t[3], constant[3];
     for (int axis = 0; axis < 3; ++axis) {
-        const float inv = inv_dir[axis];
-        split_inv[axis] = std::fabs(inv) < kInfinity ? inv : std::copysign(kParallelInverse, inv);
-        slack[axis] = band * std::fabs(split_inv[axis]);
+        const float sign = std::copysign(kSplitBand, inv_dir[axis]);
+        per_t[axis] = sign * reach_scale;
+        constant[axis] = sign * origin;
     }
 
     // The depth limit bounds the stack: at most one entry is pushed per level.
@@ -94,18 +99,31 @@ bool KdTree::traverse(const Ray& ray, Hit& hit, KdTraversalStats* stats) const {
     const auto stack_floor = [&] { return top > 0 ? stack[top - 1].floor : kInfinity; };
     std::uint32_t index = 0;
     float tmin = range.enter, tmax = range.exit;
+    // The largest |t| of the cell's range, which bounds t_plane in the band (updated with the
+    // range, not at every step).
+    const auto reach_of = [](float t0, float t1) { return max_or(std::fabs(t0), std::fabs(t1)); };
+    float reach = reach_of(tmin, tmax);
     bool found = false;
     for (;;) {
         const KdNode node = nodes_[index];
         if (!node.is_leaf()) {
             if constexpr (Count) ++stats->inner_steps;
             const int axis = node.axis();
-            const float inv = split_inv[axis];
-            // Finite inv and finite operands: t_plane is never NaN (no 0 * inf). The ends of
-            // the band are NaN only if both overflow (coordinates beyond ~1e14): then both
-            // children are visited over the whole range (max_or/min_or drop the NaN).
-            const float t_plane = (node.split() - ray.origin[axis]) * inv;
-            const float near_end = t_plane + slack[axis], far_start = t_plane - slack[axis];
+            const float inv = inv_dir[axis];
+            // The band at the point where the ray meets the plane, t_plane, bounded by the
+            // cell's range: a crossing outside it decides nothing, and a parallel lane
+            // (t_plane = +-inf, or NaN in the plane: min_or keeps `reach`) is judged by the
+            // points of the ray in the cell.
+            const float split_offset = node.split() - ray.origin[axis];
+            const float t_plane = split_offset * inv;
+            const float band = constant[axis] + per_t[axis] * min_or(std::fabs(t_plane), reach);
+            // The ends of the near and far ranges, t_plane +- the band in t, with the band
+            // added before the division by D: for a parallel lane (1/D = +-inf) they are +-inf,
+            // so the ray stays on its origin's side unless it lies in the band, where both
+            // children get the whole range; exactly at the band's edge (0 * inf) they are NaN,
+            // which max_or/min_or drop: both children, too.
+            const float near_end = (split_offset + band) * inv;
+            const float far_start = (split_offset - band) * inv;
             const std::uint32_t below = node.below_child(), above = below + 1;
             const bool below_first = inv > 0.0f;
             const std::uint32_t near = below_first ? below : above;
@@ -118,6 +136,7 @@ bool KdTree::traverse(const Ray& ray, Hit& hit, KdTraversalStats* stats) const {
                 push(far, max_or(far_start, tmin), tmax);
                 index = near;
                 tmax = min_or(near_end, tmax);
+                reach = reach_of(tmin, tmax);
             }
             continue;
         }
@@ -150,6 +169,7 @@ bool KdTree::traverse(const Ray& ray, Hit& hit, KdTraversalStats* stats) const {
         index = stack[top].node;
         tmin = stack[top].tmin;
         tmax = stack[top].tmax;
+        reach = reach_of(tmin, tmax);
         if (found && hit.t <= remaining_floor) break;
     }
     return found;

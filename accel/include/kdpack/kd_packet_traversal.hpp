@@ -20,8 +20,9 @@
 //
 // Split band: each lane's range is cut at d with the same overlap as in the single-ray
 // traversal (kd_traverse.cpp; kSplitBand, kd_tree.hpp): near [tnear, d + s], far
-// [d - s, tfar], with the same finite 1/D for D = 0, so a lane visits the cells the
-// single-ray traversal visits for its ray.
+// [d - s, tfar], s from the point where the lane meets the plane, added before the division
+// by D as there (so D = 0 needs no special case), and a lane visits the cells the single-ray
+// traversal visits for its ray.
 //
 // Groups: traverse_kd_packets walks G register packets of one octant as one (a node is
 // visited when any lane of any packet needs it; every lane keeps its own range, stack entry
@@ -71,34 +72,39 @@ struct PacketCounters {
                   active_lane_steps = 0;
 };
 
-/// The per-axis terms of a register packet's inner steps: the split distances' finite 1/D and
-/// the split band in t (as kd_traverse.cpp).
+/// The per-axis terms of a register packet's split band, as a position offset towards the
+/// far side: sign(1/D) * kSplitBand * (max |O| + max |D| * |t|) = constant + per_t * |t|
+/// (as kd_traverse.cpp).
 template <class Arch>
 struct SplitTerms {
-    Floats<Arch> inv[3], slack[3];
+    Floats<Arch> per_t[3], constant[3];
 };
 
+/// The largest |x[a]| of three batches, by compares: xsimd::max (maxps with an undefined
+/// pass-through on AVX-512) trips GCC 12's -Wuninitialized false positive when inlined here.
+/// The two differ only in lanes with a NaN, which the box test rejects.
 template <class Arch>
-[[gnu::always_inline]] inline SplitTerms<Arch> split_terms(const RayPacket<Arch>& rays,
-                                                           float scale) {
-    using F = Floats<Arch>;
-    const F inf(kInfinity);
-    // The largest |origin| component by compares: xsimd::max (maxps with an undefined
-    // pass-through on AVX-512) trips GCC 12's -Wuninitialized false positive when inlined
-    // here. The two differ only in lanes with a NaN origin, which the box test rejects.
-    F largest = xsimd::abs(rays.org[0]);
+[[gnu::always_inline]] inline Floats<Arch> largest_magnitude(const Floats<Arch> (&x)[3]) {
+    Floats<Arch> largest = xsimd::abs(x[0]);
     for (int a = 1; a < 3; ++a) {
-        const F o = xsimd::abs(rays.org[a]);
-        largest = xsimd::select(o > largest, o, largest);
+        const Floats<Arch> m = xsimd::abs(x[a]);
+        largest = xsimd::select(m > largest, m, largest);
     }
-    const F band = F(kSplitBand) * (F(scale) + largest);
+    return largest;
+}
+
+template <class Arch>
+[[gnu::always_inline]] inline SplitTerms<Arch> split_terms(const RayPacket<Arch>& rays) {
+    using F = Floats<Arch>;
+    const F origin = largest_magnitude<Arch>(rays.org), reach = largest_magnitude<Arch>(rays.dir);
     SplitTerms<Arch> terms;
     for (int a = 0; a < 3; ++a) {
-        const F inv = rays.inv_dir[a];
-        terms.inv[a] =
-            xsimd::select(xsimd::abs(inv) < inf, inv,
-                          xsimd::select(inv > F(0.0f), F(kParallelInverse), F(-kParallelInverse)));
-        terms.slack[a] = band * xsimd::abs(terms.inv[a]);
+        // copysign(kSplitBand, 1/D) as a sign-bit transfer (1/D = +-inf for D = +-0 keeps
+        // its sign, as in the single-ray traversal).
+        const F sign =
+            xsimd::bitwise_or(F(kSplitBand), xsimd::bitwise_and(rays.inv_dir[a], F(-0.0f)));
+        terms.per_t[a] = sign * reach;
+        terms.constant[a] = sign * origin;
     }
     return terms;
 }
@@ -136,7 +142,7 @@ void traverse_kd_packets(std::span<const KdNode> nodes, std::span<const Block> b
                          PacketCounters& counters) {
     using F = Floats<Arch>;
     const F inf(kInfinity);
-    // The scene box grown by the widest split band of the active lanes (kd_traverse.cpp grows
+    // The scene box grown by the widest box band of the active lanes (kd_traverse.cpp grows
     // it by the ray's own band; a wider box only adds empty space around the scene).
     float widest_origin = 0.0f;
     for (int g = 0; g < G; ++g) {
@@ -144,18 +150,26 @@ void traverse_kd_packets(std::span<const KdNode> nodes, std::span<const Block> b
         widest_origin = o > widest_origin ? o : widest_origin;
     }
     const Box3 box = bounds.grown(kSplitBand * (scale + widest_origin));
-    // Per packet: `alive`, lanes still searching; `active`, alive lanes whose ray crosses the
-    // current cell.
-    F tnear[G], tfar[G];
+    // Per packet: the lanes' ranges and `reach`, the largest |t| of each range, which bounds
+    // t_plane in the split band (updated with the range, as in kd_traverse.cpp).
+    F tnear[G], tfar[G], reach[G];
+    // Both by compares, for the reason given at largest_magnitude; they equal
+    // kd_traverse.cpp's max_or(|t0|, |t1|) and min_or(|t|, reach), NaN rules included.
+    const auto reach_of = [](const F& t0, const F& t1) {
+        const F a = xsimd::abs(t0), b = xsimd::abs(t1);
+        return xsimd::select(a > b, a, b);
+    };
+    // `alive`: lanes still searching; `active`: alive lanes whose ray crosses the current cell.
     Mask<Arch> alive[G], active[G];
     SplitTerms<Arch> terms[G];
     bool any_alive = false;
     for (int g = 0; g < G; ++g) {
         found[g] = Mask<Arch>(false);
         alive[g] = intersect_box(rays[g], rays[g].active, box, tnear[g], tfar[g]);
+        reach[g] = reach_of(tnear[g], tfar[g]);
         active[g] = alive[g];
         any_alive = any_alive || xsimd::any(alive[g]);
-        terms[g] = split_terms(rays[g], scale);
+        terms[g] = split_terms(rays[g]);
     }
     if (!any_alive) return;
     constexpr bool kWatertight = std::is_same_v<Block, KdTree::WatertightBlock>;
@@ -191,13 +205,20 @@ void traverse_kd_packets(std::span<const KdNode> nodes, std::span<const Block> b
             const int axis = node.axis();
             const F split(node.split());
             // The lanes of all packets are or-ed first, so that a step takes one branch per
-            // side whatever G is.
+            // side whatever G is. The band and the ends are those of kd_traverse.cpp (NaN for
+            // a parallel lane exactly at the band's edge, which the selects below read as
+            // "both").
             F near_end[G], far_start[G];
             Mask<Arch> near_lanes(false), far_lanes(false);
             for (int g = 0; g < G; ++g) {
-                const F d = (split - rays[g].org[axis]) * terms[g].inv[axis];
-                near_end[g] = d + terms[g].slack[axis];
-                far_start[g] = d - terms[g].slack[axis];
+                const F inv = rays[g].inv_dir[axis];
+                const F split_offset = split - rays[g].org[axis];
+                const F t_plane = xsimd::abs(split_offset * inv);
+                const F band =
+                    terms[g].constant[axis] +
+                    terms[g].per_t[axis] * xsimd::select(t_plane < reach[g], t_plane, reach[g]);
+                near_end[g] = (split_offset + band) * inv;
+                far_start[g] = (split_offset - band) * inv;
                 near_lanes = near_lanes | and_not(active[g], near_end[g] < tnear[g]);
                 far_lanes = far_lanes | and_not(active[g], far_start[g] > tfar[g]);
             }
@@ -208,8 +229,7 @@ void traverse_kd_packets(std::span<const KdNode> nodes, std::span<const Block> b
             if (to_near && to_far) {
                 Entry& entry = stack[top];
                 for (int g = 0; g < G; ++g) {
-                    // A NaN end (both d and the band overflow) keeps the whole range on both
-                    // sides.
+                    // A NaN end (a parallel lane at the band's edge) keeps the whole range.
                     const F far_tnear =
                         xsimd::select(far_start[g] > tnear[g], far_start[g], tnear[g]);
                     const F near_tfar = xsimd::select(near_end[g] < tfar[g], near_end[g], tfar[g]);
@@ -219,6 +239,7 @@ void traverse_kd_packets(std::span<const KdNode> nodes, std::span<const Block> b
                     entry.tnear[g] = far_tnear;
                     entry.tfar[g] = tfar[g];
                     tfar[g] = near_tfar;
+                    reach[g] = reach_of(tnear[g], tfar[g]);
                     active[g] = active[g] & (tnear[g] <= tfar[g]);
                 }
                 entry.node = far;
@@ -276,6 +297,7 @@ void traverse_kd_packets(std::span<const KdNode> nodes, std::span<const Block> b
             for (int g = 0; g < G; ++g) {
                 tnear[g] = stack[top].tnear[g];
                 tfar[g] = stack[top].tfar[g];
+                reach[g] = reach_of(tnear[g], tfar[g]);
                 active[g] = alive[g] & (tnear[g] <= tfar[g]) & (tnear[g] <= hits[g].t);
                 active_lanes = active_lanes | active[g];
             }

@@ -33,20 +33,19 @@ struct KdTraversalStats {
 };
 
 /// Half-width of the band around a split plane in which the traversals visit both children,
-/// relative to the coordinates involved. For a ray with origin O both children's parametric
-/// ranges are widened by kSplitBand * (KdTree::coordinate_scale() + max_a |O_a|) / |D_axis|
-/// (docs/kdtree.md, "Robustness"). Without it a ray that passes within rounding of a cell's
-/// edge or corner (rays aimed at vertices, scenes far from the origin) skips the cell, and
-/// with it the hits there that the triangle test reports: the plane distance rounds by about
-/// 1.5 ulps of t, the triangle test reports hits up to about an ulp of the coordinates outside
-/// its triangle. The watertightness gates lose no such hit from 1 ulp on; 4 leaves a margin.
+/// relative to the magnitude of the coordinates where the ray meets the plane. At a split on
+/// axis a that a ray with origin O and direction D meets at t_plane, the near child's range
+/// ends at t_plane + s and the far child's starts at t_plane - s, with
+///     s = kSplitBand * (max_b |O_b| + max_b |D_b| * |t_plane|) / |D_a|,
+/// |t_plane| bounded by the largest |t| of the cell's range (docs/kdtree.md, "Robustness").
+/// Without it a ray that passes within rounding of a cell's edge or corner (rays aimed at
+/// vertices, scenes far from the origin) skips the cell, and with it the hits there that the
+/// triangle test reports: the plane distance rounds by about 1.5 ulps of |split - O_a|, the
+/// triangle test reports hits up to about an ulp of the coordinates outside its triangle. The
+/// watertightness gates lose no such hit from 1 ulp on; 4 leaves a margin. The band is local
+/// (the point where the ray meets the plane, not the scene's largest coordinate), so a large
+/// triangle elsewhere (a ground plane under a small model) does not widen the model's cells.
 inline constexpr float kSplitBand = 4.0f * std::numeric_limits<float>::epsilon();
-
-/// The traversals' 1/D for a direction component D = +-0 (where 1/D = +-inf): a finite value
-/// of the same sign, so that the band test needs no special case for a ray parallel to a
-/// plane (inf * 0 would be NaN). (split - O) * kParallelInverse is then beyond any finite
-/// window unless O lies in the plane's band, where both children are visited.
-inline constexpr float kParallelInverse = 0x1p100f;
 
 /// A built kd-tree. Immutable after build; all queries are const and thread-safe.
 class KdTree {
@@ -103,8 +102,8 @@ class KdTree {
     Box3 clip_bounds() const {
         return clip_bounds_;
     }
-    /// The largest coordinate magnitude of clip_bounds() (0 for an empty tree): the scale of
-    /// the split band (kSplitBand).
+    /// The largest coordinate magnitude of clip_bounds() (0 for an empty tree): the traversals
+    /// grow the scene box by kSplitBand * (coordinate_scale() + max |O|), the band of its faces.
     float coordinate_scale() const {
         return coordinate_scale_;
     }
