@@ -15,7 +15,6 @@ option(KDPACK_BUILD_BENCHMARKS "Build benchmarks and the kdpack-bench driver" ${
 option(KDPACK_BUILD_EXAMPLES "Build the examples" ${PROJECT_IS_TOP_LEVEL})
 option(KDPACK_WITH_EMBREE "Build the Embree comparison (tests, benchmarks, examples)" ON)
 option(KDPACK_WITH_TOOLS "Build the scene loaders and tool support (assimp, zlib)" ON)
-option(KDPACK_STATS "Compile traversal statistics counters into the library" OFF)
 option(KDPACK_BUILD_FUZZERS "Build the libFuzzer targets in tests/fuzz (clang only; make fuzz)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)

@@ -1,4 +1,5 @@
 find_package(benchmark CONFIG REQUIRED)
+find_package(cxxopts CONFIG REQUIRED)
 
 # Kernel throughput, every SIMD kernel against its scalar reference (docs/vectorization.md).
 add_executable(kdpack-bench-kernels bench_kernels.cpp)
@@ -16,18 +17,18 @@ endif()
 # kd-tree build statistics, cost-constant comparisons and build scaling (docs/kdtree.md).
 if(TARGET kdpack_support)
   add_executable(kdpack-build-stats kd_build_stats.cpp)
-  target_link_libraries(kdpack-build-stats PRIVATE kdpack::kdpack kdpack::support kdpack_warnings)
+  target_link_libraries(kdpack-build-stats PRIVATE kdpack::kdpack kdpack::support cxxopts::cxxopts
+                        kdpack_warnings)
   # Packet traversal counters and single-thread speeds per mode (docs/traversal.md).
   add_executable(kdpack-traversal-stats traversal_stats.cpp)
   target_link_libraries(kdpack-traversal-stats PRIVATE kdpack::kdpack kdpack::support
-                        kdpack_warnings)
+                        cxxopts::cxxopts kdpack_warnings)
 endif()
 
 # kdpack-bench: kdpack against Embree 3 on the same rays (docs/benchmarks.md). The driver's
 # pieces form a library so that tests/bench can test them.
 if(KDPACK_WITH_EMBREE AND TARGET kdpack_support)
   find_package(embree 3.13 CONFIG REQUIRED)
-  find_package(cxxopts CONFIG REQUIRED)
   find_library(KDPACK_STB_LIBRARY stb REQUIRED)
   add_library(kdpack_bench_driver STATIC
     kdpack_bench/agreement.cpp

@@ -1,6 +1,7 @@
 // kdpack-bench-kdtree: Google Benchmark micro-benchmarks of the kd-tree.
 //
-//   BM_Build/terrain_<triangles>/threads:<n>  SAH kd-tree build (KdTree::build) of procedural
+//   BM_Build/terrain_<triangles>/threads:<n>  SAH kd-tree build (the Scene constructor) of
+//   procedural
 //       terrains of 8k to 524k triangles with 1 and 2 build threads (items = triangles).
 //   BM_Trace/<ray class>/<mode>/kt:<K_T>  one thread tracing 256 x 256 primary rays and the
 //       shadow, ao and diffuse rays made from their hits (kdpack-bench's workloads) through
@@ -27,7 +28,6 @@
 #include "agreement.hpp"
 #include "embree_build.hpp"
 #include "embree_modes.hpp"
-#include "kdpack/kd_tree.hpp"
 #include "kdpack/scene.hpp"
 #include "kdpack/triangle.hpp"
 #include "kdpack_modes.hpp"
@@ -56,8 +56,8 @@ std::optional<float> brute_force(const MeshView& mesh, const Ray& ray) {
     return best;
 }
 
-/// Whether `tree` answers 256 random rays through the mesh's bounds as brute force does.
-bool tree_agrees(const KdTree& tree, const tools::Mesh& mesh, std::string& why) {
+/// Whether `scene` answers 256 random rays through the mesh's bounds as brute force does.
+bool tree_agrees(const Scene& scene, const tools::Mesh& mesh, std::string& why) {
     const Box3 box = mesh.bounds();
     tools::Rng rng(42);
     for (int i = 0; i < 256; ++i) {
@@ -68,7 +68,7 @@ bool tree_agrees(const KdTree& tree, const tools::Mesh& mesh, std::string& why) 
         Ray ray = Ray::half_line(from, normalize(to - from));
         const std::optional<float> expected = brute_force(mesh.view(), ray);
         Hit hit;
-        const bool found = tree.intersect(ray, hit);
+        const bool found = scene.intersect(ray, hit);
         if (found != expected.has_value() ||
             (found && std::fabs(hit.t - *expected) > 1e-4f * *expected)) {
             why = "ray " + std::to_string(i) + " disagrees with brute force";
@@ -80,16 +80,16 @@ bool tree_agrees(const KdTree& tree, const tools::Mesh& mesh, std::string& why) 
 
 void BM_Build(benchmark::State& state, std::size_t resolution) {
     const tools::Mesh mesh = tools::make_terrain(resolution);
-    KdBuildOptions options;
-    options.threads = static_cast<int>(state.range(0));
+    SceneOptions options;
+    options.build.threads = static_cast<int>(state.range(0));
     std::string why;
-    if (!tree_agrees(KdTree::build(mesh.view(), options), mesh, why)) {
+    if (!tree_agrees(Scene(mesh.view(), options), mesh, why)) {
         state.SkipWithError(why.c_str());
         return;
     }
     for (auto _ : state) {
-        KdTree tree = KdTree::build(mesh.view(), options);
-        benchmark::DoNotOptimize(tree.nodes().data());
+        const Scene scene(mesh.view(), options);
+        benchmark::DoNotOptimize(scene.report().nodes);
     }
     state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(mesh.triangle_count()));
     state.counters["triangles"] = static_cast<double>(mesh.triangle_count());

@@ -1,7 +1,7 @@
 // kdpack-bench-kernels: throughput of every SIMD ray kernel against its scalar reference
 // (vectorization guard, layer 3; docs/vectorization.md).
 //
-// Every kernel of kdpack::simd::Kernels<W>, for W = 4, 8, 16, runs twice on the same inputs:
+// Every kernel of kdpack::KernelTable<W>, for W = 4, 8, 16, runs twice on the same inputs:
 // the scalar table (Isa::scalar, a loop over lanes) and the ISA of that width (sse4, avx2,
 // avx512) when this CPU runs it. Benchmarks are named <kernel>/w<W>/<isa>.
 //
@@ -40,9 +40,9 @@
 
 #include "kdpack/box.hpp"
 #include "kdpack/isa.hpp"
+#include "kdpack/kernels.hpp"
 #include "kdpack/packet.hpp"
 #include "kdpack/ray.hpp"
-#include "kdpack/simd/kernels.hpp"
 #include "kdpack/sphere.hpp"
 #include "kdpack/triangle_accel.hpp"
 
@@ -179,13 +179,13 @@ std::size_t any_hit_tests(const Scene& s, std::span<const PrecomputedTriangle> o
 template <int W>
 struct KernelCase {
     const char* name; ///< the Kernels<W> member
-    std::function<void(const simd::Kernels<W>&, const Inputs<W>&, Outputs<W>&)> round;
+    std::function<void(const KernelTable<W>&, const Inputs<W>&, Outputs<W>&)> round;
     std::function<std::size_t(const Inputs<W>&)> tests;
 };
 
 template <int W>
 std::vector<KernelCase<W>> kernel_cases() {
-    using K = simd::Kernels<W>;
+    using K = KernelTable<W>;
     using In = Inputs<W>;
     using Out = Outputs<W>;
     constexpr std::uint32_t all = (1u << W) - 1u; // every lane active
@@ -266,16 +266,16 @@ std::string benchmark_name(const char* kernel, int w, Isa isa) {
 
 template <int W>
 void run_benchmark(benchmark::State& state, const KernelCase<W>& c, const Inputs<W>& in, Isa isa) {
-    const simd::Kernels<W>& kernels = simd::kernels<W>(isa);
+    const KernelTable<W>& table = kernels<W>(isa);
     Outputs<W> expected(in), got(in);
-    c.round(simd::kernels<W>(Isa::scalar), in, expected);
-    c.round(kernels, in, got);
+    c.round(kernels<W>(Isa::scalar), in, expected);
+    c.round(table, in, got);
     if (!same_outputs(expected, got)) {
         state.SkipWithError("outputs differ from the scalar reference");
         return;
     }
     for (auto _ : state) {
-        c.round(kernels, in, got);
+        c.round(table, in, got);
         benchmark::ClobberMemory();
     }
     const std::size_t tests = c.tests(in);
@@ -301,10 +301,10 @@ bool count_tests(const Inputs<W>& in, std::string_view name, int rounds) {
     for (const KernelCase<W>& c : kernel_cases<W>())
         for (Isa isa : {Isa::scalar, isa_of_width(W)}) {
             if (benchmark_name(c.name, W, isa) != name) continue;
-            const simd::Kernels<W>& kernels = simd::kernels<W>(isa); // throws if unsupported
+            const KernelTable<W>& table = kernels<W>(isa); // throws if unsupported
             Outputs<W> out(in);
             for (int r = 0; r < rounds; ++r)
-                c.round(kernels, in, out);
+                c.round(table, in, out);
             std::printf("%s tests=%zu\n", std::string(name).c_str(), rounds * c.tests(in));
             return true;
         }

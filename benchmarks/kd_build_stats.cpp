@@ -5,19 +5,21 @@
 //
 //   kdpack-build-stats [--kt X] [--ki X] [--bonus X] [--max-depth N] [--max-refs R]
 //                      [--threads N] [--rays N] [--scaling MAX | --soup N] [--shared]
-//                      [mesh files...]
+//                      [mesh files...]        (--help: the options; a bad value is an error)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <ctime>
 #include <exception>
+#include <iostream>
+#include <optional>
 #include <string>
-#include <string_view>
 #include <sys/resource.h>
 #include <vector>
 
-#include "kdpack/kd_tree.hpp"
+#include <cxxopts.hpp>
+
+#include "kdpack/scene.hpp"
 #include "kdpack_tools/mesh_io.hpp"
 #include "kdpack_tools/random.hpp"
 
@@ -33,59 +35,62 @@ struct Options {
     std::vector<std::string> meshes;
 };
 
-[[noreturn]] void usage(const char* why) {
-    std::fprintf(stderr,
-                 "kdpack-build-stats: %s\n"
-                 "usage: kdpack-build-stats [--kt X] [--ki X] [--bonus X] [--max-depth N]\n"
-                 "       [--max-refs R] [--threads N] [--rays N] [--scaling MAX | --soup N]\n"
-                 "       [--shared] [mesh files...]\n",
-                 why);
-    std::exit(2);
+/// The command line; nullopt after --help. Throws (cxxopts or std::invalid_argument) on a bad
+/// option or value; the build options' ranges are checked by the build itself.
+std::optional<Options> parse(int argc, char** argv) {
+    Options o;
+    std::size_t soup = 0;
+    bool shared = false;
+    cxxopts::Options cli("kdpack-build-stats",
+                         "Builds the kd-tree of meshes and prints the build report as a Markdown "
+                         "table (docs/kdtree.md), optionally with single-ray trace counters.");
+    // clang-format off
+    cli.add_options()
+        ("kt", "K_T, the traversal cost", cxxopts::value(o.build.traversal_cost))
+        ("ki", "K_I, the intersection cost", cxxopts::value(o.build.intersection_cost))
+        ("bonus", "the empty-space bonus lambda", cxxopts::value(o.build.empty_bonus))
+        ("max-depth", "depth limit (0 = automatic)", cxxopts::value(o.build.max_depth))
+        ("max-refs", "reference budget per triangle",
+         cxxopts::value(o.build.max_references_per_triangle))
+        ("threads", "build threads (0 = all)", cxxopts::value(o.build.threads))
+        ("rays", "trace N primary and N random rays per mesh", cxxopts::value(o.rays))
+        ("scaling", "build random soups of 1000, 4000, ... up to N triangles",
+         cxxopts::value(o.scaling_max))
+        ("soup", "build only the N-triangle soup of --scaling", cxxopts::value(soup))
+        ("shared", "add the shared scenes (../shared/scenes/ply)", cxxopts::value(shared))
+        ("meshes", "mesh files", cxxopts::value(o.meshes))
+        ("h,help", "print this help");
+    // clang-format on
+    cli.parse_positional({"meshes"});
+    cli.positional_help("[mesh files...]");
+    const auto parsed = cli.parse(argc, argv);
+    if (parsed.count("help") != 0) {
+        std::cout << cli.help() << '\n';
+        return std::nullopt;
+    }
+    if (soup > 0) {
+        o.scaling_max = soup;
+        o.scaling_only_max = true;
+    }
+    if (shared) {
+        for (const char* name : {"cornell_box", "teapot", "dragon_res3", "sponza-dabrovic", "bunny",
+                                 "sibenik", "dragon_res2", "conference", "dragon"}) {
+            const auto path = tools::shared_scene(std::string(name) + ".ply.gz");
+            if (path)
+                o.meshes.push_back(path->string());
+            else
+                std::fprintf(stderr, "skipping %s: not found\n", name);
+        }
+    }
+    if (o.meshes.empty() && o.scaling_max == 0)
+        throw std::invalid_argument("no meshes given (and no --scaling or --soup)");
+    return o;
 }
 
-Options parse(int argc, char** argv) {
-    Options o;
-    for (int i = 1; i < argc; ++i) {
-        const std::string_view arg = argv[i];
-        const auto value = [&]() -> const char* {
-            if (i + 1 >= argc) usage("missing value");
-            return argv[++i];
-        };
-        if (arg == "--kt")
-            o.build.traversal_cost = std::strtof(value(), nullptr);
-        else if (arg == "--ki")
-            o.build.intersection_cost = std::strtof(value(), nullptr);
-        else if (arg == "--bonus")
-            o.build.empty_bonus = std::strtof(value(), nullptr);
-        else if (arg == "--max-depth")
-            o.build.max_depth = std::atoi(value());
-        else if (arg == "--max-refs")
-            o.build.max_references_per_triangle = std::strtof(value(), nullptr);
-        else if (arg == "--threads")
-            o.build.threads = std::atoi(value());
-        else if (arg == "--rays")
-            o.rays = std::strtoull(value(), nullptr, 10);
-        else if (arg == "--scaling")
-            o.scaling_max = std::strtoull(value(), nullptr, 10);
-        else if (arg == "--soup") {
-            o.scaling_max = std::strtoull(value(), nullptr, 10);
-            o.scaling_only_max = true;
-        } else if (arg == "--shared") {
-            for (const char* name : {"cornell_box", "teapot", "dragon_res3", "sponza-dabrovic",
-                                     "bunny", "sibenik", "dragon_res2", "conference", "dragon"}) {
-                const auto path = tools::shared_scene(std::string(name) + ".ply.gz");
-                if (path)
-                    o.meshes.push_back(path->string());
-                else
-                    std::fprintf(stderr, "skipping %s: not found\n", name);
-            }
-        } else if (arg.starts_with("--"))
-            usage("unknown option");
-        else
-            o.meshes.emplace_back(arg);
-    }
-    if (o.meshes.empty() && o.scaling_max == 0) usage("no meshes given");
-    return o;
+SceneOptions scene_options(const Options& o) {
+    SceneOptions options;
+    options.build = o.build;
+    return options;
 }
 
 /// CPU time of the calling thread: on a machine shared with other jobs it measures the work
@@ -137,12 +142,12 @@ std::vector<Ray> make_rays(const Box3& box, std::size_t count) {
 struct TraceResult {
     double mrays_per_cpu_second = 0.0;
     double hit_fraction = 0.0;
-    KdTraversalStats stats; ///< totals over the rays (zero unless KDPACK_STATS=ON)
+    TraversalStats stats; ///< totals over the rays
 };
 
 /// Single-ray closest-hit throughput on one thread in Mrays per CPU second (best of three
-/// passes), the hit fraction and, in a KDPACK_STATS build, the work counters.
-TraceResult trace(const KdTree& tree, const std::vector<Ray>& rays) {
+/// uncounted passes), the hit fraction and the work counters (one more, counted pass).
+TraceResult trace(const Scene& scene, const std::vector<Ray>& rays) {
     TraceResult result;
     double best = 1e30;
     std::size_t hits = 0;
@@ -151,13 +156,13 @@ TraceResult trace(const KdTree& tree, const std::vector<Ray>& rays) {
         const double start = thread_cpu_seconds();
         for (Ray ray : rays) {
             Hit hit;
-            hits += tree.intersect(ray, hit);
+            hits += scene.intersect(ray, hit);
         }
         best = std::min(best, thread_cpu_seconds() - start);
     }
     for (Ray ray : rays) {
         Hit hit;
-        tree.intersect(ray, hit, result.stats);
+        scene.intersect(ray, hit, {.stats = &result.stats});
     }
     result.mrays_per_cpu_second = static_cast<double>(rays.size()) / best * 1e-6;
     result.hit_fraction = static_cast<double>(hits) / static_cast<double>(rays.size());
@@ -172,9 +177,9 @@ void print_header(bool with_rays) {
                 with_rays ? "---:|---:|---:|---:|---:|" : "");
 }
 
-void print_row(const std::string& name, const KdTree& tree, double build_cpu_seconds,
+void print_row(const std::string& name, const Scene& scene, double build_cpu_seconds,
                const std::vector<Ray>* rays) {
-    const KdBuildReport& r = tree.report();
+    const KdBuildReport& r = scene.report();
     std::printf("| %s | %zu | %.2f | %.2f | %zu | %zu (%zu) | %d/%.1f | %.2f | %.2f | %.1f | "
                 "%.1f | %.0f |",
                 name.c_str(), r.triangles.kept, r.build_seconds, build_cpu_seconds, r.nodes,
@@ -182,15 +187,12 @@ void print_row(const std::string& name, const KdTree& tree, double build_cpu_sec
                 r.triangles_per_leaf, r.sah_cost, static_cast<double>(r.bytes) / 1048576.0,
                 r.bytes_per_triangle);
     if (rays) {
-        const TraceResult t = trace(tree, *rays);
+        const TraceResult t = trace(scene, *rays);
         const double n = static_cast<double>(rays->size());
         std::printf(" %.2f | %.0f |", t.mrays_per_cpu_second, 100.0 * t.hit_fraction);
-        if (KdTree::kStatsEnabled)
-            std::printf(" %.1f | %.1f | %.1f |", static_cast<double>(t.stats.inner_steps) / n,
-                        static_cast<double>(t.stats.leaves) / n,
-                        static_cast<double>(t.stats.triangle_tests) / n);
-        else
-            std::printf(" - | - | - |");
+        std::printf(" %.1f | %.1f | %.1f |", static_cast<double>(t.stats.inner_steps) / n,
+                    static_cast<double>(t.stats.leaves) / n,
+                    static_cast<double>(t.stats.triangle_tests) / n);
     }
     std::printf("\n");
     std::fflush(stdout);
@@ -225,18 +227,18 @@ void run_scaling(const Options& o) {
     for (const std::size_t n : sizes) {
         const tools::Mesh mesh = scaling_soup(n);
         const double cpu_start = process_cpu_seconds();
-        const KdTree tree = KdTree::build(mesh.view(), o.build);
+        const Scene scene(mesh.view(), scene_options(o));
         const double cpu = process_cpu_seconds() - cpu_start;
-        const KdBuildReport& r = tree.report();
+        const KdBuildReport& r = scene.report();
         const double nlogn = static_cast<double>(n) * std::log2(static_cast<double>(n));
         std::printf("| %zu | %.3f | %.3f | %.1f | %.2f | %zu |\n", n, r.build_seconds, cpu,
                     cpu / nlogn * 1e9, r.references_per_triangle, r.nodes);
         std::fflush(stdout);
         if (o.scaling_only_max && o.rays > 0) { // --soup N --rays M: also trace it
-            const std::vector<Ray> rays = make_rays(tree.bounds(), o.rays);
+            const std::vector<Ray> rays = make_rays(scene.bounds(), o.rays);
             std::printf("\n");
             print_header(true);
-            print_row(mesh.name, tree, cpu, &rays);
+            print_row(mesh.name, scene, cpu, &rays);
         }
     }
 }
@@ -251,30 +253,30 @@ void print_peak_rss() {
 } // namespace
 
 int main(int argc, char** argv) {
-    const Options o = parse(argc, argv);
     try {
+        const std::optional<Options> parsed = parse(argc, argv);
+        if (!parsed) return 0;
+        const Options& o = *parsed;
         std::printf("K_T = %g, K_I = %g, empty bonus = %g, max depth = %d (0 = auto), "
                     "threads = %d (0 = all)\n\n",
                     o.build.traversal_cost, o.build.intersection_cost, o.build.empty_bonus,
                     o.build.max_depth, o.build.threads);
         if (o.scaling_max > 0) run_scaling(o);
-        if (o.meshes.empty()) {
-            print_peak_rss();
-            return 0;
-        }
-        print_header(o.rays > 0);
-        for (const std::string& path : o.meshes) {
-            const tools::Mesh mesh = tools::load_mesh(path);
-            const double cpu_start = process_cpu_seconds();
-            const KdTree tree = KdTree::build(mesh.view(), o.build);
-            const double build_cpu = process_cpu_seconds() - cpu_start;
-            const std::vector<Ray> rays =
-                o.rays > 0 ? make_rays(tree.bounds(), o.rays) : std::vector<Ray>{};
-            print_row(mesh.name, tree, build_cpu, o.rays > 0 ? &rays : nullptr);
+        if (!o.meshes.empty()) {
+            print_header(o.rays > 0);
+            for (const std::string& path : o.meshes) {
+                const tools::Mesh mesh = tools::load_mesh(path);
+                const double cpu_start = process_cpu_seconds();
+                const Scene scene(mesh.view(), scene_options(o));
+                const double build_cpu = process_cpu_seconds() - cpu_start;
+                const std::vector<Ray> rays =
+                    o.rays > 0 ? make_rays(scene.bounds(), o.rays) : std::vector<Ray>{};
+                print_row(mesh.name, scene, build_cpu, o.rays > 0 ? &rays : nullptr);
+            }
         }
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "kdpack-build-stats: %s\n", e.what());
-        return 1;
+        std::fprintf(stderr, "kdpack-build-stats: %s (--help lists the options)\n", e.what());
+        return 2;
     }
     print_peak_rss();
     return 0;

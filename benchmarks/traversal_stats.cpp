@@ -2,12 +2,12 @@
 // (docs/traversal.md). For each scene it traces primary camera rays as single rays and as
 // 4-, 8- and 16-wide packets (2x2, 4x2, 4x4 pixel blocks) and as groups of four 16-wide
 // packets (8x8 pixel blocks, the group query) and prints
-//   - with KDPACK_STATS=ON: inner steps, leaves and triangle tests per ray and the average
-//     number of active lanes per visited node;
-//   - always: single-thread Mrays/s (per second of thread CPU time, median of --reps) of single
-//   rays, packets and the
-//     stream API, for primary rays and for one-bounce diffuse rays, whose packets mix
-//     direction signs (the sign-coherence measurement), in pixel order and shuffled.
+//   - inner steps, leaves and triangle tests per ray and the average number of active lanes
+//     per visited node (the QueryContext's counters);
+//   - single-thread Mrays/s (per second of thread CPU time, median of --reps, uncounted) of
+//     single rays, packets, groups and the stream API, for primary rays and for one-bounce
+//     diffuse rays, whose packets mix direction signs (the sign-coherence measurement), in
+//     pixel order and shuffled.
 // Results are validated against the single-ray traversal before any time is printed.
 //
 //   kdpack-traversal-stats [--size N] [--reps N] [--isa NAME] [scene files or shared names...]
@@ -19,11 +19,14 @@
 #include <ctime>
 #include <exception>
 #include <filesystem>
+#include <iostream>
 #include <optional>
 #include <random>
+#include <stdexcept>
 #include <string>
-#include <string_view>
 #include <vector>
+
+#include <cxxopts.hpp>
 
 #include "kdpack/kdpack.hpp"
 #include "kdpack_tools/camera.hpp"
@@ -41,38 +44,37 @@ struct Options {
     std::vector<std::string> scenes;
 };
 
-[[noreturn]] void usage(const char* why) {
-    std::fprintf(stderr,
-                 "kdpack-traversal-stats: %s\n"
-                 "usage: kdpack-traversal-stats [--size N] [--reps N] [--isa NAME] "
-                 "[scene files or shared scene names...]\n",
-                 why);
-    std::exit(2);
-}
-
-Options parse(int argc, char** argv) {
+/// The command line; nullopt after --help. Throws (cxxopts or std::invalid_argument) on a bad
+/// option or value.
+std::optional<Options> parse(int argc, char** argv) {
     Options o;
-    for (int i = 1; i < argc; ++i) {
-        const std::string_view arg = argv[i];
-        const auto value = [&]() -> const char* {
-            if (i + 1 >= argc) usage("missing value");
-            return argv[++i];
-        };
-        if (arg == "--size") {
-            o.size = std::atoi(value());
-        } else if (arg == "--reps") {
-            o.reps = std::atoi(value());
-        } else if (arg == "--isa") {
-            o.isa = parse_isa(value());
-            if (!o.isa) usage("unknown ISA");
-        } else if (arg.starts_with("--")) {
-            usage("unknown option");
-        } else {
-            o.scenes.emplace_back(arg);
-        }
+    std::string isa;
+    cxxopts::Options cli("kdpack-traversal-stats",
+                         "Packet traversal counters and single-thread speeds per query form "
+                         "(docs/traversal.md).");
+    // clang-format off
+    cli.add_options()
+        ("size", "image side of the primary rays (a multiple of 16)", cxxopts::value(o.size))
+        ("reps", "timed repetitions per mode (median)", cxxopts::value(o.reps))
+        ("isa", "scalar, sse4, avx2 or avx512 (default: the selected ISA)",
+         cxxopts::value(isa))
+        ("scenes", "mesh files or shared scene names", cxxopts::value(o.scenes))
+        ("h,help", "print this help");
+    // clang-format on
+    cli.parse_positional({"scenes"});
+    cli.positional_help("[scene files or shared scene names...]");
+    const auto parsed = cli.parse(argc, argv);
+    if (parsed.count("help") != 0) {
+        std::cout << cli.help() << '\n';
+        return std::nullopt;
     }
-    if (o.size < 16 || o.size % 16 != 0) usage("--size must be a positive multiple of 16");
-    if (o.reps < 1) usage("--reps must be >= 1");
+    if (!isa.empty()) {
+        o.isa = parse_isa(isa);
+        if (!o.isa) throw std::invalid_argument("--isa '" + isa + "' is not a kdpack ISA");
+    }
+    if (o.size < 16 || o.size % 16 != 0)
+        throw std::invalid_argument("--size must be a positive multiple of 16");
+    if (o.reps < 1) throw std::invalid_argument("--reps must be >= 1");
     if (o.scenes.empty()) o.scenes = {"conference.ply.gz", "sponza-dabrovic.ply.gz"};
     return o;
 }
@@ -138,7 +140,7 @@ Results trace_single(const Scene& scene, const std::vector<Ray>& rays) {
 
 template <int W>
 Results trace_packets(const Scene& scene, const std::vector<Ray>& rays,
-                      PacketTraversalStats* stats) {
+                      TraversalStats* stats = nullptr) {
     Results out(rays.size());
     RayPacket<W> p;
     HitPacket<W> h;
@@ -150,10 +152,7 @@ Results trace_packets(const Scene& scene, const std::vector<Ray>& rays,
             if (i < n) set_ray(p, i, rays[base + i]);
         }
         clear_hits(h);
-        if (stats)
-            scene.intersect(p, h, valid, *stats);
-        else
-            scene.intersect(p, h, valid);
+        scene.intersect(p, h, valid, {.stats = stats});
         for (int i = 0; i < n; ++i)
             out[base + i] = h.prim_id[i] == kInvalidPrim ? Hit{} : hit_at(p, h, i);
     }
@@ -163,7 +162,7 @@ Results trace_packets(const Scene& scene, const std::vector<Ray>& rays,
 /// The group query on runs of kGroupRays rays (kGroupRays / W packets of W).
 template <int W>
 Results trace_groups(const Scene& scene, const std::vector<Ray>& rays,
-                     PacketTraversalStats* stats) {
+                     TraversalStats* stats = nullptr) {
     constexpr std::size_t kPackets = kGroupRays / W;
     Results out(rays.size());
     std::vector<RayPacket<W>> p(kPackets);
@@ -177,10 +176,7 @@ Results trace_groups(const Scene& scene, const std::vector<Ray>& rays,
         }
         for (HitPacket<W>& hits : h)
             clear_hits(hits);
-        if (stats)
-            scene.intersect<W>(std::span(p), std::span(h), valid, *stats);
-        else
-            scene.intersect<W>(std::span(p), std::span(h), valid);
+        scene.intersect<W>(std::span(p), std::span(h), valid, {.stats = stats});
         for (std::size_t i = 0; i < n; ++i) {
             const int lane = static_cast<int>(i % W);
             out[base + i] =
@@ -250,7 +246,7 @@ void print_octants(const std::vector<Ray>& rays) {
                 double(octants) / packets);
 }
 
-void print_stats_row(const char* mode, const PacketTraversalStats& s, int w) {
+void print_stats_row(const char* mode, const TraversalStats& s, int w) {
     const double rays = static_cast<double>(s.rays);
     std::printf("| %s | %.2f | %.2f | %.2f | %.2f | %.2f (%.0f %%) |\n", mode, s.inner_steps / rays,
                 s.leaves / rays, s.triangle_tests / rays, s.lane_triangle_tests / rays,
@@ -266,40 +262,28 @@ void run_scene(const std::string& arg, const Options& options) {
     scene_options.isa = options.isa;
     const Scene scene(mesh.view(), scene_options);
     const tools::View view = tools::view_for(mesh.name, scene.bounds());
-    const std::size_t n = std::size_t(options.size) * options.size;
     std::printf("\n## %s (%zu triangles), %dx%d primary rays, ISA %s\n\ncamera: %s\n\n",
                 mesh.name.c_str(), mesh.triangle_count(), options.size, options.size,
                 std::string(isa_name(scene.isa())).c_str(), tools::describe(view).c_str());
 
-    if (KdTree::kStatsEnabled) {
-        std::printf("| mode | inner steps / ray | leaves / ray | packet-triangle tests / ray "
-                    "| lane-triangle tests / ray | active lanes per node |\n"
-                    "|---|---|---|---|---|---|\n");
-        KdTraversalStats single;
-        for (Ray ray : primary_rays(view, options.size, 1)) {
-            Hit hit;
-            scene.tree().intersect(ray, hit, single);
-        }
-        const PacketTraversalStats as_packet{n,
-                                             n,
-                                             single.inner_steps,
-                                             single.leaves,
-                                             single.triangle_tests,
-                                             single.triangle_tests,
-                                             single.inner_steps + single.leaves};
-        print_stats_row("single", as_packet, 1);
-        PacketTraversalStats s4, s8, s16;
-        trace_packets<4>(scene, primary_rays(view, options.size, 4), &s4);
-        trace_packets<8>(scene, primary_rays(view, options.size, 8), &s8);
-        trace_packets<16>(scene, primary_rays(view, options.size, 16), &s16);
-        print_stats_row("packet4", s4, 4);
-        print_stats_row("packet8", s8, 8);
-        print_stats_row("packet16", s16, 16);
-        PacketTraversalStats g16;
-        trace_groups<16>(scene, primary_rays(view, options.size, 64), &g16);
-        print_stats_row("group16", g16, kGroupRays);
-        std::printf("\n(KDPACK_STATS build: the timings below include the counting.)\n");
+    std::printf("| mode | inner steps / ray | leaves / ray | packet-triangle tests / ray "
+                "| lane-triangle tests / ray | active lanes per node |\n"
+                "|---|---|---|---|---|---|\n");
+    TraversalStats single;
+    for (Ray ray : primary_rays(view, options.size, 1)) {
+        Hit hit;
+        scene.intersect(ray, hit, {.stats = &single});
     }
+    print_stats_row("single", single, 1);
+    TraversalStats s4, s8, s16, g16;
+    trace_packets<4>(scene, primary_rays(view, options.size, 4), &s4);
+    trace_packets<8>(scene, primary_rays(view, options.size, 8), &s8);
+    trace_packets<16>(scene, primary_rays(view, options.size, 16), &s16);
+    trace_groups<16>(scene, primary_rays(view, options.size, 64), &g16);
+    print_stats_row("packet4", s4, 4);
+    print_stats_row("packet8", s8, 8);
+    print_stats_row("packet16", s16, 16);
+    print_stats_row("group16", g16, kGroupRays);
 
     const std::vector<Ray> primary16 = primary_rays(view, options.size, 16);
     const std::vector<Ray> diffuse = diffuse_rays(scene, mesh, primary16);
@@ -324,13 +308,13 @@ void run_scene(const std::string& arg, const Options& options) {
         const double single = mrays_per_s("single", r16.size(), reps, ref16,
                                           [&] { return trace_single(scene, r16); });
         const double p4 = mrays_per_s("packet4", r4.size(), reps, ref4,
-                                      [&] { return trace_packets<4>(scene, r4, nullptr); });
+                                      [&] { return trace_packets<4>(scene, r4); });
         const double p8 = mrays_per_s("packet8", r8.size(), reps, ref8,
-                                      [&] { return trace_packets<8>(scene, r8, nullptr); });
+                                      [&] { return trace_packets<8>(scene, r8); });
         const double p16 = mrays_per_s("packet16", r16.size(), reps, ref16,
-                                       [&] { return trace_packets<16>(scene, r16, nullptr); });
+                                       [&] { return trace_packets<16>(scene, r16); });
         const double g16 = mrays_per_s("group16", r64.size(), reps, ref64,
-                                       [&] { return trace_groups<16>(scene, r64, nullptr); });
+                                       [&] { return trace_groups<16>(scene, r64); });
         const double stream = mrays_per_s("stream", r16.size(), reps, ref16,
                                           [&] { return trace_stream(scene, r16); });
         std::printf("| %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f |\n", name, single, p4, p8, p16,
@@ -345,16 +329,16 @@ void run_scene(const std::string& arg, const Options& options) {
 } // namespace
 
 int main(int argc, char** argv) {
-    const Options options = parse(argc, argv);
     try {
-        std::printf("# kdpack-traversal-stats: selected ISA %s, KDPACK_STATS %s\n",
-                    std::string(isa_name(options.isa.value_or(selected_isa()))).c_str(),
-                    KdTree::kStatsEnabled ? "on" : "off");
-        for (const std::string& scene : options.scenes)
-            run_scene(scene, options);
+        const std::optional<Options> options = parse(argc, argv);
+        if (!options) return 0;
+        std::printf("# kdpack-traversal-stats: selected ISA %s\n",
+                    std::string(isa_name(options->isa.value_or(selected_isa()))).c_str());
+        for (const std::string& scene : options->scenes)
+            run_scene(scene, *options);
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "kdpack-traversal-stats: %s\n", e.what());
-        return 1;
+        std::fprintf(stderr, "kdpack-traversal-stats: %s (--help lists the options)\n", e.what());
+        return 2;
     }
     return 0;
 }

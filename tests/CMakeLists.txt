@@ -10,8 +10,9 @@ set(KDPACK_SCENES_DIR "${PROJECT_SOURCE_DIR}/../shared/scenes/ply" CACHE PATH
 function(kdpack_add_test name)
   cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main kdpack_warnings)
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
+  # Tests see the private headers (kdpack::internal): they check the tree and the kernels.
+  target_link_libraries(${name} PRIVATE ${T_LIBS} kdpack::internal GTest::gtest_main
+                        kdpack_warnings)
   add_test(NAME ${name} COMMAND ${name})
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)

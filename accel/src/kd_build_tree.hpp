@@ -9,11 +9,11 @@
 #include <span>
 #include <vector>
 
+#include "kd_node.hpp"
+#include "kdpack/aligned_vector.hpp"
 #include "kdpack/box.hpp"
 #include "kdpack/kd_build.hpp"
-#include "kdpack/kd_node.hpp"
 #include "kdpack/mesh.hpp"
-#include "kdpack/simd/aligned_vector.hpp"
 #include "kdpack/triangle_accel.hpp"
 #include "kdpack/triangle_watertight.hpp"
 

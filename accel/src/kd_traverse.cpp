@@ -30,10 +30,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include "kdpack/kd_tree.hpp"
-#include "kdpack/simd/triangle_kernels.hpp"
-#include "kdpack/simd/triangle_watertight_kernels.hpp"
+#include "kd_tree.hpp"
 #include "kdpack/slab.hpp"
+#include "simd/triangle_kernels.hpp"
+#include "simd/triangle_watertight_kernels.hpp"
 
 namespace kdpack {
 namespace {
@@ -55,17 +55,21 @@ inline float max_or(float a, float b) {
     return a > b ? a : b;
 }
 
-/// Whether a ray can be traced at all; everything else is a defined miss.
+/// Whether a ray with a non-zero direction can be traced at all; everything else is a
+/// defined miss.
 bool traceable(const Ray& ray) {
-    return is_finite(ray.origin) && is_finite(ray.direction) && ray.direction != Vec3{} &&
+    return is_finite(ray.origin) && is_finite(ray.direction) &&
            ray.tmin <= ray.tmax; // false for a NaN bound
 }
 
 } // namespace
 
 template <bool AnyHit, bool Count, bool Watertight>
-bool KdTree::traverse(const Ray& ray, Hit& hit, KdTraversalStats* stats) const {
-    if (blocks_.empty() || !traceable(ray)) return false;
+bool KdTree::traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const {
+    // Rays are counted as the packet traversal counts its lanes: after the zero directions.
+    if (blocks_.empty() || ray.direction == Vec3{}) return false;
+    if constexpr (Count) ++stats->rays;
+    if (!traceable(ray)) return false;
     // The ray in the watertight test's form, prepared once (unused by the projection test).
     const WatertightRay sheared = Watertight ? prepare_watertight(ray) : WatertightRay{};
     const Vec3 inv_dir{1.0f / ray.direction.x, 1.0f / ray.direction.y, 1.0f / ray.direction.z};
@@ -77,6 +81,20 @@ bool KdTree::traverse(const Ray& ray, Hit& hit, KdTraversalStats* stats) const {
     const float box_band = kSplitBand * (coordinate_scale_ + origin);
     const Interval range = kdpack::intersect(clip_bounds_.grown(box_band), ray, inv_dir);
     if (range.empty()) return false;
+    // The work of this ray, added to *stats once at the end (a ray is a packet of one lane).
+    TraversalStats counted;
+    counted.packets = 1;
+    struct AddOnExit {
+        TraversalStats& counted;
+        TraversalStats* stats;
+        ~AddOnExit() {
+            if constexpr (Count) {
+                counted.lane_triangle_tests = counted.triangle_tests;
+                counted.active_lane_steps = counted.inner_steps + counted.leaves;
+                *stats += counted;
+            }
+        }
+    } add_on_exit{counted, stats};
     // Per axis, the band as a position offset towards the far side:
     // sign(1/D) * kSplitBand * (max |O| + max |D| * |t|) = constant + per_t * |t| (kd_tree.hpp).
     const float reach_scale = std::max(
@@ -107,7 +125,7 @@ bool KdTree::traverse(const Ray& ray, Hit& hit, KdTraversalStats* stats) const {
     for (;;) {
         const KdNode node = nodes_[index];
         if (!node.is_leaf()) {
-            if constexpr (Count) ++stats->inner_steps;
+            if constexpr (Count) ++counted.inner_steps;
             const int axis = node.axis();
             const float inv = inv_dir[axis];
             // The band at the point where the ray meets the plane, t_plane, bounded by the
@@ -141,7 +159,7 @@ bool KdTree::traverse(const Ray& ray, Hit& hit, KdTraversalStats* stats) const {
             continue;
         }
 
-        if constexpr (Count) ++stats->leaves;
+        if constexpr (Count) ++counted.leaves;
         const std::uint32_t end = node.first_block() + node.block_count();
         for (std::uint32_t b = node.first_block(); b < end; ++b) {
             // The whole block at once (SSE2, which every x86-64 has: no dispatch needed),
@@ -149,11 +167,11 @@ bool KdTree::traverse(const Ray& ray, Hit& hit, KdTraversalStats* stats) const {
             bool any;
             if constexpr (Watertight) {
                 const WatertightBlock& block = watertight_blocks_[b];
-                if constexpr (Count) stats->triangle_tests += block.count();
+                if constexpr (Count) counted.triangle_tests += block.count();
                 any = simd::intersect_watertight_block<AnyHit, xsimd::sse2>(sheared, block, hit);
             } else {
                 const Block& block = blocks_[b];
-                if constexpr (Count) stats->triangle_tests += block.count();
+                if constexpr (Count) counted.triangle_tests += block.count();
                 any = simd::intersect_block<AnyHit, xsimd::sse2>(ray, block, hit);
             }
             if (any) {
@@ -188,17 +206,17 @@ bool KdTree::occluded(const Ray& ray) const {
     return traverse<true, false>(ray, scratch, nullptr);
 }
 
-bool KdTree::intersect(Ray& ray, Hit& hit, KdTraversalStats& stats) const {
+bool KdTree::intersect(Ray& ray, Hit& hit, TraversalStats& stats) const {
     Hit closest;
-    if (!traverse<false, kStatsEnabled>(ray, closest, &stats)) return false;
+    if (!traverse<false, true>(ray, closest, &stats)) return false;
     hit = closest;
     ray.tmax = closest.t;
     return true;
 }
 
-bool KdTree::occluded(const Ray& ray, KdTraversalStats& stats) const {
+bool KdTree::occluded(const Ray& ray, TraversalStats& stats) const {
     Hit scratch;
-    return traverse<true, kStatsEnabled>(ray, scratch, &stats);
+    return traverse<true, true>(ray, scratch, &stats);
 }
 
 } // namespace kdpack

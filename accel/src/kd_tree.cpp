@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "kd_build_tree.hpp"
+#include "kd_tree.hpp"
 #include "kdpack/error.hpp"
-#include "kdpack/kd_tree.hpp"
 
 namespace kdpack {
 namespace {

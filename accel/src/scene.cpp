@@ -1,14 +1,15 @@
-// Scene: construction (ISA choice, strict validation, kd-tree build), single-ray and packet
-// queries, and the ISA -> packet-tracer table. Streams are in stream.cpp.
+// Scene: construction (ISA choice, strict validation, kd-tree build), single-ray, packet and
+// group queries, and the choice of packet tracer per width. Streams are in stream.cpp.
 #include "kdpack/scene.hpp"
 
 #include <algorithm>
 #include <bit>
 #include <cmath>
 #include <string>
+#include <utility>
 
-#include "isa/packet_tracer.hpp"
 #include "kdpack/error.hpp"
+#include "scene_state.hpp"
 
 namespace kdpack {
 namespace detail {
@@ -18,86 +19,75 @@ namespace {
 /// takes only hits strictly before its tfar, as the SIMD kernels do (kdpack/packet.hpp).
 template <bool AnyHit, bool Count, int W>
 std::uint32_t trace_lanes(const KdTree& tree, RayPacket<W>& rays, HitPacket<W>* hits,
-                          std::uint32_t valid, PacketTraversalStats* stats) {
+                          std::uint32_t valid, TraversalStats* stats) {
     std::uint32_t result = 0;
     for (std::uint32_t bits = valid; bits != 0; bits &= bits - 1) {
         const int i = std::countr_zero(bits);
         Ray ray = ray_at(rays, i);
-        KdTraversalStats counted;
         bool hit;
         if constexpr (AnyHit) {
-            hit = Count ? tree.occluded(ray, counted) : tree.occluded(ray);
+            hit = Count ? tree.occluded(ray, *stats) : tree.occluded(ray);
         } else {
             if (hits->prim_id[i] != kInvalidPrim) ray.tmax = std::nextafter(ray.tmax, -kInfinity);
             Hit found;
-            hit = Count ? tree.intersect(ray, found, counted) : tree.intersect(ray, found);
+            hit = Count ? tree.intersect(ray, found, *stats) : tree.intersect(ray, found);
             if (hit) set_hit(rays, *hits, i, found);
         }
         if (hit) result |= 1u << i;
-        if constexpr (Count) {
-            const std::uint64_t visits = counted.inner_steps + counted.leaves;
-            stats->rays += 1;
-            stats->packets += visits > 0 ? 1 : 0;
-            stats->inner_steps += counted.inner_steps;
-            stats->leaves += counted.leaves;
-            stats->triangle_tests += counted.triangle_tests;
-            stats->lane_triangle_tests += counted.triangle_tests;
-            stats->active_lane_steps += visits;
-        }
     }
     return result;
 }
 
+/// A TraceGroup that traces the packets one by one with `TracePacket`.
+template <auto TracePacket, int W>
+void trace_one_by_one(const KdTree& tree, RayPacket<W>* rays, HitPacket<W>* hits,
+                      const std::uint32_t* valid, int count, std::uint32_t* result,
+                      TraversalStats* stats) {
+    for (int m = 0; m < count; ++m)
+        result[m] = TracePacket(tree, rays[m], hits ? &hits[m] : nullptr, valid[m], stats);
+}
+
 template <int W>
 constexpr PacketTracer<W> scalar_tracer() {
-    constexpr bool kCount = KdTree::kStatsEnabled;
     return {Isa::scalar,
             &trace_lanes<false, false, W>,
             &trace_lanes<true, false, W>,
-            &trace_lanes<false, kCount, W>,
-            &trace_lanes<true, kCount, W>,
+            &trace_lanes<false, true, W>,
+            &trace_lanes<true, true, W>,
             &trace_one_by_one<&trace_lanes<false, false, W>, W>,
             &trace_one_by_one<&trace_lanes<true, false, W>, W>,
-            &trace_one_by_one<&trace_lanes<false, kCount, W>, W>,
-            &trace_one_by_one<&trace_lanes<true, kCount, W>, W>};
+            &trace_one_by_one<&trace_lanes<false, true, W>, W>,
+            &trace_one_by_one<&trace_lanes<true, true, W>, W>};
 }
 
-constexpr PacketTracer<4> kScalar4 = scalar_tracer<4>();
-constexpr PacketTracer<8> kScalar8 = scalar_tracer<8>();
-constexpr PacketTracer<16> kScalar16 = scalar_tracer<16>();
+template <int W>
+inline constexpr PacketTracer<W> kScalarTracer = scalar_tracer<W>();
+
+/// The tracers of a SIMD ISA (isa_tracers<I> for the Isa value `isa`).
+const IsaTracers& tracers_of(Isa isa) {
+    switch (isa) {
+    case Isa::sse4:
+        return isa_tracers<Isa::sse4>();
+    case Isa::avx2:
+        return isa_tracers<Isa::avx2>();
+    default:
+        return isa_tracers<Isa::avx512>();
+    }
+}
 
 } // namespace
 
-template <>
-const PacketTracer<4>& packet_tracer<4>(Isa isa) {
-    return isa == Isa::scalar ? kScalar4 : sse4::kTracer4;
+template <int W>
+const PacketTracer<W>& packet_tracer(Isa isa) {
+    // The widest ISA at or below `isa` whose register packets divide W.
+    for (int i = static_cast<int>(isa); i > static_cast<int>(Isa::scalar); --i)
+        if (const PacketTracer<W>* t = tracers_of(static_cast<Isa>(i)).get<W>()) return *t;
+    return kScalarTracer<W>;
 }
 
-template <>
-const PacketTracer<8>& packet_tracer<8>(Isa isa) {
-    switch (isa) {
-    case Isa::scalar:
-        return kScalar8;
-    case Isa::sse4:
-        return sse4::kTracer8;
-    default:
-        return avx2::kTracer8;
-    }
-}
-
-template <>
-const PacketTracer<16>& packet_tracer<16>(Isa isa) {
-    switch (isa) {
-    case Isa::scalar:
-        return kScalar16;
-    case Isa::sse4:
-        return sse4::kTracer16;
-    case Isa::avx2:
-        return avx2::kTracer16;
-    default:
-        return avx512::kTracer16;
-    }
-}
+template const PacketTracer<4>& packet_tracer<4>(Isa);
+template const PacketTracer<8>& packet_tracer<8>(Isa);
+template const PacketTracer<16>& packet_tracer<16>(Isa);
 
 } // namespace detail
 
@@ -140,57 +130,85 @@ void mark_occluded(RayPacket<W>& rays, std::uint32_t occluded) {
 
 } // namespace
 
-Scene::Scene()
-    : tracer4_(&detail::packet_tracer<4>(Isa::scalar)),
-      tracer8_(&detail::packet_tracer<8>(Isa::scalar)),
-      tracer16_(&detail::packet_tracer<16>(Isa::scalar)) {}
+namespace detail {
+namespace {
 
-Scene::Scene(const MeshView& mesh, const SceneOptions& options) : isa_(choose_isa(options)) {
+/// The empty scene's state: what Scene() and a moved-from Scene hold.
+const std::shared_ptr<const SceneState>& empty_state() {
+    static const std::shared_ptr<const SceneState> empty = [] {
+        auto state = std::make_shared<SceneState>();
+        state->tracer4 = &packet_tracer<4>(Isa::scalar);
+        state->tracer8 = &packet_tracer<8>(Isa::scalar);
+        state->tracer16 = &packet_tracer<16>(Isa::scalar);
+        return state;
+    }();
+    return empty;
+}
+
+} // namespace
+} // namespace detail
+
+Scene::Scene() : state_(detail::empty_state()) {}
+
+Scene::Scene(const MeshView& mesh, const SceneOptions& options) {
+    auto state = std::make_shared<detail::SceneState>();
+    state->isa = choose_isa(options);
     if (options.strict) reject_non_finite(mesh);
-    tree_ = KdTree::build(mesh, options.build, options.watertight);
-    tracer4_ = &detail::packet_tracer<4>(isa_);
-    tracer8_ = &detail::packet_tracer<8>(isa_);
-    tracer16_ = &detail::packet_tracer<16>(isa_);
+    state->tree = KdTree::build(mesh, options.build, options.watertight);
+    state->tracer4 = &detail::packet_tracer<4>(state->isa);
+    state->tracer8 = &detail::packet_tracer<8>(state->isa);
+    state->tracer16 = &detail::packet_tracer<16>(state->isa);
+    state_ = std::move(state);
 }
 
-bool Scene::intersect(Ray& ray, Hit& hit) const {
-    return tree_.intersect(ray, hit);
+Scene::Scene(Scene&& other) noexcept : state_(std::exchange(other.state_, detail::empty_state())) {}
+
+Scene& Scene::operator=(Scene&& other) noexcept {
+    if (this != &other) state_ = std::exchange(other.state_, detail::empty_state());
+    return *this;
 }
 
-bool Scene::occluded(const Ray& ray) const {
-    return tree_.occluded(ray);
+Scene::~Scene() = default;
+
+Isa Scene::isa() const {
+    return state_->isa;
 }
 
-template <int W>
-const detail::PacketTracer<W>& Scene::tracer() const {
-    if constexpr (W == 4) return *tracer4_;
-    if constexpr (W == 8) return *tracer8_;
-    if constexpr (W == 16) return *tracer16_;
+bool Scene::watertight() const {
+    return state_->tree.watertight();
 }
 
-template <int W>
-void Scene::intersect(RayPacket<W>& rays, HitPacket<W>& hits,
-                      std::span<const int, std::size_t(W)> valid) const {
-    tracer<W>().intersect(tree_, rays, &hits, lane_bits<W>(valid), nullptr);
+const KdBuildReport& Scene::report() const {
+    return state_->tree.report();
 }
 
-template <int W>
-void Scene::occluded(RayPacket<W>& rays, std::span<const int, std::size_t(W)> valid) const {
-    mark_occluded(rays, tracer<W>().occluded(tree_, rays, nullptr, lane_bits<W>(valid), nullptr));
+Box3 Scene::bounds() const {
+    return state_->tree.bounds();
+}
+
+bool Scene::intersect(Ray& ray, Hit& hit, const QueryContext& context) const {
+    const KdTree& tree = state_->tree;
+    return context.stats ? tree.intersect(ray, hit, *context.stats) : tree.intersect(ray, hit);
+}
+
+bool Scene::occluded(const Ray& ray, const QueryContext& context) const {
+    const KdTree& tree = state_->tree;
+    return context.stats ? tree.occluded(ray, *context.stats) : tree.occluded(ray);
 }
 
 template <int W>
 void Scene::intersect(RayPacket<W>& rays, HitPacket<W>& hits,
                       std::span<const int, std::size_t(W)> valid,
-                      PacketTraversalStats& stats) const {
-    tracer<W>().intersect_counted(tree_, rays, &hits, lane_bits<W>(valid), &stats);
+                      const QueryContext& context) const {
+    const auto trace = state_->tracer<W>().trace(false, context.stats != nullptr);
+    trace(state_->tree, rays, &hits, lane_bits<W>(valid), context.stats);
 }
 
 template <int W>
 void Scene::occluded(RayPacket<W>& rays, std::span<const int, std::size_t(W)> valid,
-                     PacketTraversalStats& stats) const {
-    mark_occluded(rays,
-                  tracer<W>().occluded_counted(tree_, rays, nullptr, lane_bits<W>(valid), &stats));
+                     const QueryContext& context) const {
+    const auto trace = state_->tracer<W>().trace(true, context.stats != nullptr);
+    mark_occluded(rays, trace(state_->tree, rays, nullptr, lane_bits<W>(valid), context.stats));
 }
 
 namespace {
@@ -207,21 +225,30 @@ void check_group(std::size_t packets, std::size_t hits, std::size_t valid) {
                                                      " and " + std::to_string(valid));
 }
 
-/// Traces a group query's packets kGroupRays rays at a time with `trace` (a PacketTracer's
-/// TraceGroup); occlusion (`hits` null) marks the occluded lanes.
+/// Traces a group query's packets: kGroupRays rays at a time as one group (coherent), or
+/// packet by packet (incoherent); occlusion (`hits` null) marks the occluded lanes.
 template <int W>
-void trace_group(typename detail::PacketTracer<W>::TraceGroup trace, const KdTree& tree,
-                 std::span<RayPacket<W>> rays, HitPacket<W>* hits, std::span<const int> valid,
-                 PacketTraversalStats* stats) {
+void trace_group(const detail::SceneState& state, std::span<RayPacket<W>> rays, HitPacket<W>* hits,
+                 std::span<const int> valid, const QueryContext& context) {
     constexpr std::size_t kPackets = kGroupRays / W;
+    const detail::PacketTracer<W>& tracer = state.tracer<W>();
+    const bool any_hit = hits == nullptr, counted = context.stats != nullptr;
+    const auto group = tracer.trace_group(any_hit, counted);
+    const auto packet = tracer.trace(any_hit, counted);
     for (std::size_t m = 0; m < rays.size(); m += kPackets) {
         const std::size_t count = std::min(kPackets, rays.size() - m);
         std::uint32_t bits[kPackets], result[kPackets];
         for (std::size_t k = 0; k < count; ++k)
             bits[k] = lane_bits<W>(valid.subspan((m + k) * W).template first<W>());
-        trace(tree, &rays[m], hits ? &hits[m] : nullptr, bits, static_cast<int>(count), result,
-              stats);
-        if (!hits)
+        if (context.coherence == Coherence::coherent) {
+            group(state.tree, &rays[m], hits ? &hits[m] : nullptr, bits, static_cast<int>(count),
+                  result, context.stats);
+        } else {
+            for (std::size_t k = 0; k < count; ++k)
+                result[k] = packet(state.tree, rays[m + k], hits ? &hits[m + k] : nullptr, bits[k],
+                                   context.stats);
+        }
+        if (any_hit)
             for (std::size_t k = 0; k < count; ++k)
                 mark_occluded(rays[m + k], result[k]);
     }
@@ -231,61 +258,30 @@ void trace_group(typename detail::PacketTracer<W>::TraceGroup trace, const KdTre
 
 template <int W>
 void Scene::intersect(std::span<RayPacket<W>> rays, std::span<HitPacket<W>> hits,
-                      std::span<const int> valid) const {
+                      std::span<const int> valid, const QueryContext& context) const {
     check_group<W>(rays.size(), hits.size(), valid.size());
-    trace_group<W>(tracer<W>().group_intersect, tree_, rays, hits.data(), valid, nullptr);
-}
-
-template <int W>
-void Scene::occluded(std::span<RayPacket<W>> rays, std::span<const int> valid) const {
-    check_group<W>(rays.size(), rays.size(), valid.size());
-    trace_group<W>(tracer<W>().group_occluded, tree_, rays, nullptr, valid, nullptr);
-}
-
-template <int W>
-void Scene::intersect(std::span<RayPacket<W>> rays, std::span<HitPacket<W>> hits,
-                      std::span<const int> valid, PacketTraversalStats& stats) const {
-    check_group<W>(rays.size(), hits.size(), valid.size());
-    trace_group<W>(tracer<W>().group_intersect_counted, tree_, rays, hits.data(), valid, &stats);
+    trace_group<W>(*state_, rays, hits.data(), valid, context);
 }
 
 template <int W>
 void Scene::occluded(std::span<RayPacket<W>> rays, std::span<const int> valid,
-                     PacketTraversalStats& stats) const {
+                     const QueryContext& context) const {
     check_group<W>(rays.size(), rays.size(), valid.size());
-    trace_group<W>(tracer<W>().group_occluded_counted, tree_, rays, nullptr, valid, &stats);
+    trace_group<W>(*state_, rays, nullptr, valid, context);
 }
 
-#define KDPACK_GROUP_QUERIES(W)                                                                    \
+#define KDPACK_PACKET_QUERIES(W)                                                                   \
+    template void Scene::intersect<W>(RayPacket<W>&, HitPacket<W>&, std::span<const int, W>,       \
+                                      const QueryContext&) const;                                  \
+    template void Scene::occluded<W>(RayPacket<W>&, std::span<const int, W>, const QueryContext&)  \
+        const;                                                                                     \
     template void Scene::intersect<W>(std::span<RayPacket<W>>, std::span<HitPacket<W>>,            \
-                                      std::span<const int>) const;                                 \
-    template void Scene::occluded<W>(std::span<RayPacket<W>>, std::span<const int>) const;         \
-    template void Scene::intersect<W>(std::span<RayPacket<W>>, std::span<HitPacket<W>>,            \
-                                      std::span<const int>, PacketTraversalStats&) const;          \
+                                      std::span<const int>, const QueryContext&) const;            \
     template void Scene::occluded<W>(std::span<RayPacket<W>>, std::span<const int>,                \
-                                     PacketTraversalStats&) const;
-KDPACK_GROUP_QUERIES(4)
-KDPACK_GROUP_QUERIES(8)
-KDPACK_GROUP_QUERIES(16)
-#undef KDPACK_GROUP_QUERIES
-
-template void Scene::intersect<4>(RayPacket<4>&, HitPacket<4>&, std::span<const int, 4>) const;
-template void Scene::intersect<8>(RayPacket<8>&, HitPacket<8>&, std::span<const int, 8>) const;
-template void Scene::intersect<16>(RayPacket<16>&, HitPacket<16>&, std::span<const int, 16>) const;
-template void Scene::occluded<4>(RayPacket<4>&, std::span<const int, 4>) const;
-template void Scene::occluded<8>(RayPacket<8>&, std::span<const int, 8>) const;
-template void Scene::occluded<16>(RayPacket<16>&, std::span<const int, 16>) const;
-template void Scene::intersect<4>(RayPacket<4>&, HitPacket<4>&, std::span<const int, 4>,
-                                  PacketTraversalStats&) const;
-template void Scene::intersect<8>(RayPacket<8>&, HitPacket<8>&, std::span<const int, 8>,
-                                  PacketTraversalStats&) const;
-template void Scene::intersect<16>(RayPacket<16>&, HitPacket<16>&, std::span<const int, 16>,
-                                   PacketTraversalStats&) const;
-template void Scene::occluded<4>(RayPacket<4>&, std::span<const int, 4>,
-                                 PacketTraversalStats&) const;
-template void Scene::occluded<8>(RayPacket<8>&, std::span<const int, 8>,
-                                 PacketTraversalStats&) const;
-template void Scene::occluded<16>(RayPacket<16>&, std::span<const int, 16>,
-                                  PacketTraversalStats&) const;
+                                     const QueryContext&) const;
+KDPACK_PACKET_QUERIES(4)
+KDPACK_PACKET_QUERIES(8)
+KDPACK_PACKET_QUERIES(16)
+#undef KDPACK_PACKET_QUERIES
 
 } // namespace kdpack

@@ -4,8 +4,9 @@
 // 30-bit key: the direction octant, then the Morton code of the origin on a 512^3 grid over
 // the scene box. Runs of up to W consecutive sorted rays of one octant (W = the ISA's native
 // width) become sign-coherent packets; up to kGroupRays / W consecutive packets of one octant
-// are traced as one group (the group traversal, kd_packet_traversal.hpp), and each lane's
-// result is written to its ray's input index, so results come back in input order whatever
+// are traced as one group (the group traversal, traversal/packet_traversal.hpp) or, with
+// Coherence::incoherent, packet by packet, and each lane's result is written to its ray's
+// input index, so results come back in input order whatever
 // the input order was. The octant is what packet traversal needs; the origin order makes
 // packets of rays that start close together, which is what incoherent (shuffled, secondary)
 // input lacks.
@@ -19,9 +20,9 @@
 #include <string>
 #include <vector>
 
-#include "isa/packet_tracer.hpp"
 #include "kdpack/error.hpp"
 #include "kdpack/scene.hpp"
+#include "scene_state.hpp"
 
 namespace kdpack {
 namespace {
@@ -121,7 +122,10 @@ struct StreamOutput {
 
 template <bool AnyHit, int W>
 void trace_stream(const KdTree& tree, const detail::PacketTracer<W>& tracer,
-                  std::span<const Ray> rays, const StreamOutput& out) {
+                  std::span<const Ray> rays, const StreamOutput& out, const QueryContext& context) {
+    const bool counted = context.stats != nullptr;
+    const auto group = tracer.trace_group(AnyHit, counted);
+    const auto packet = tracer.trace(AnyHit, counted);
     StreamScratch& scratch = thread_scratch();
     scratch.reserve(std::min(kChunk, rays.size()));
     const RayKey key_of(tree.bounds());
@@ -156,10 +160,13 @@ void trace_stream(const KdTree& tree, const detail::PacketTracer<W>& tracer,
             if constexpr (!AnyHit)
                 for (int m = 0; m < count; ++m)
                     clear_hits(hits[m]);
-            if constexpr (AnyHit)
-                tracer.group_occluded(tree, packets, nullptr, valid, count, result, nullptr);
+            HitPacket<W>* group_hits = AnyHit ? nullptr : hits;
+            if (context.coherence == Coherence::coherent)
+                group(tree, packets, group_hits, valid, count, result, context.stats);
             else
-                tracer.group_intersect(tree, packets, hits, valid, count, result, nullptr);
+                for (int m = 0; m < count; ++m)
+                    result[m] = packet(tree, packets[m], AnyHit ? nullptr : &hits[m], valid[m],
+                                       context.stats);
             std::size_t next = group_first;
             for (int m = 0; m < count; ++m) {
                 for (int lane = 0; lane < W && ((valid[m] >> lane) & 1u); ++lane, ++next) {
@@ -176,16 +183,35 @@ void trace_stream(const KdTree& tree, const detail::PacketTracer<W>& tracer,
 }
 
 template <bool AnyHit>
-void trace_rays_one_by_one(const KdTree& tree, std::span<const Ray> rays, const StreamOutput& out) {
+void trace_rays_one_by_one(const Scene& scene, std::span<const Ray> rays, const StreamOutput& out,
+                           const QueryContext& context) {
     for (std::size_t i = 0; i < rays.size(); ++i) {
         if constexpr (AnyHit) {
-            out.occluded[i] = tree.occluded(rays[i]) ? 1 : 0;
+            out.occluded[i] = scene.occluded(rays[i], context) ? 1 : 0;
         } else {
             Ray ray = rays[i];
             Hit hit;
-            tree.intersect(ray, hit);
+            scene.intersect(ray, hit, context);
             out.hits[i] = hit;
         }
+    }
+}
+
+/// The stream query on the scene's ISA: one by one on scalar, sorted packets of the native
+/// width otherwise.
+template <bool AnyHit>
+void trace_rays(const Scene& scene, std::span<const Ray> rays, const StreamOutput& out,
+                const QueryContext& context) {
+    const detail::SceneState& state = detail::SceneAccess::state(scene);
+    switch (state.isa) {
+    case Isa::scalar:
+        return trace_rays_one_by_one<AnyHit>(scene, rays, out, context);
+    case Isa::sse4:
+        return trace_stream<AnyHit>(state.tree, state.tracer<4>(), rays, out, context);
+    case Isa::avx2:
+        return trace_stream<AnyHit>(state.tree, state.tracer<8>(), rays, out, context);
+    case Isa::avx512:
+        return trace_stream<AnyHit>(state.tree, state.tracer<16>(), rays, out, context);
     }
 }
 
@@ -198,34 +224,16 @@ void check_sizes(std::size_t rays, std::size_t results, const char* what) {
 
 } // namespace
 
-void Scene::intersect(std::span<const Ray> rays, std::span<Hit> hits) const {
+void Scene::intersect(std::span<const Ray> rays, std::span<Hit> hits,
+                      const QueryContext& context) const {
     check_sizes(rays.size(), hits.size(), "hits");
-    const StreamOutput out{hits, {}};
-    switch (isa_) {
-    case Isa::scalar:
-        return trace_rays_one_by_one<false>(tree_, rays, out);
-    case Isa::sse4:
-        return trace_stream<false>(tree_, *tracer4_, rays, out);
-    case Isa::avx2:
-        return trace_stream<false>(tree_, *tracer8_, rays, out);
-    case Isa::avx512:
-        return trace_stream<false>(tree_, *tracer16_, rays, out);
-    }
+    trace_rays<false>(*this, rays, StreamOutput{hits, {}}, context);
 }
 
-void Scene::occluded(std::span<const Ray> rays, std::span<std::uint8_t> occluded) const {
+void Scene::occluded(std::span<const Ray> rays, std::span<std::uint8_t> occluded,
+                     const QueryContext& context) const {
     check_sizes(rays.size(), occluded.size(), "occluded");
-    const StreamOutput out{{}, occluded};
-    switch (isa_) {
-    case Isa::scalar:
-        return trace_rays_one_by_one<true>(tree_, rays, out);
-    case Isa::sse4:
-        return trace_stream<true>(tree_, *tracer4_, rays, out);
-    case Isa::avx2:
-        return trace_stream<true>(tree_, *tracer8_, rays, out);
-    case Isa::avx512:
-        return trace_stream<true>(tree_, *tracer16_, rays, out);
-    }
+    trace_rays<true>(*this, rays, StreamOutput{{}, occluded}, context);
 }
 
 } // namespace kdpack

@@ -1,7 +1,7 @@
 #include "trace_mode.hpp"
 
-#include "kdpack/parallel.hpp"
 #include "kdpack_tools/fp_mode.hpp"
+#include "kdpack_tools/parallel.hpp"
 
 namespace kdpack::bench {
 

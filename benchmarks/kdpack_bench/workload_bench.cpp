@@ -1,9 +1,9 @@
 #include "workload_bench.hpp"
 
 #include "embree_modes.hpp"
-#include "kdpack/parallel.hpp"
 #include "kdpack_modes.hpp"
 #include "kdpack_tools/fp_mode.hpp"
+#include "kdpack_tools/parallel.hpp"
 #include "timing.hpp"
 
 namespace kdpack::bench {

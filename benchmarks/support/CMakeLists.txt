@@ -16,7 +16,7 @@ add_library(kdpack_support STATIC
 add_library(kdpack::support ALIAS kdpack_support)
 target_include_directories(kdpack_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(kdpack_support PUBLIC kdpack::kdpack PRIVATE assimp::assimp ZLIB::ZLIB
+target_link_libraries(kdpack_support PUBLIC kdpack::kdpack TBB::tbb PRIVATE assimp::assimp ZLIB::ZLIB
                       kdpack_warnings)
 # shared_scene() falls back to <source>/../shared/scenes/ply when KDPACK_SCENES_DIR is unset.
 set_source_files_properties(src/mesh_io.cpp PROPERTIES

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <vector>
 
-#include "kdpack/parallel.hpp"
+#include "kdpack_tools/parallel.hpp"
 
 namespace kdpack::render {
 
@@ -27,7 +27,6 @@ Rgb heat_color(float t) {
 Image render_step_heat_map(const Scene& scene, const RenderJob& job, StepSummary& summary) {
     const auto start = std::chrono::steady_clock::now();
     std::vector<std::uint64_t> steps(std::size_t(job.width) * job.height);
-    const KdTree& tree = scene.tree();
     const tools::PinholeCamera camera(job.view, float(job.width) / float(job.height));
     kdpack::parallel_for_tiles(
         std::size_t(job.height), 1, job.threads, [&](std::size_t y0, std::size_t y1) {
@@ -36,8 +35,8 @@ Image render_step_heat_map(const Scene& scene, const RenderJob& job, StepSummary
                     Ray ray = camera.pixel_ray(std::size_t(x), y, std::size_t(job.width),
                                                std::size_t(job.height));
                     Hit hit;
-                    KdTraversalStats stats;
-                    tree.intersect(ray, hit, stats);
+                    TraversalStats stats;
+                    scene.intersect(ray, hit, {.stats = &stats});
                     steps[y * job.width + x] = stats.inner_steps + stats.leaves;
                 }
         });

@@ -1,7 +1,7 @@
-// The debug view that needs the kd-tree itself: a heat map of traversal steps per pixel
-// (inner nodes + leaves visited by the pixel's primary ray), the picture that shows where the
-// tree is costly. Needs the counters of a -DKDPACK_STATS=ON build (KdTree::kStatsEnabled).
-// Normals and depth need only primary hits and live in the render loop.
+// The debug view of the kd-tree's work: a heat map of traversal steps per pixel (inner nodes +
+// leaves visited by the pixel's primary ray, the QueryContext's counters), the picture that
+// shows where the tree is costly. Normals and depth need only primary hits and live in the
+// render loop.
 #pragma once
 
 #include <cstdint>
@@ -21,7 +21,7 @@ struct StepSummary {
 };
 
 /// Heat map of kd-tree steps per pixel (pixel-centre rays, single-ray traversal, so every
-/// pixel counts only its own ray). Requires KdTree::kStatsEnabled.
+/// pixel counts only its own ray).
 Image render_step_heat_map(const Scene& scene, const RenderJob& job, StepSummary& summary);
 
 /// The colour of t in [0, 1] on a perceptually ordered black-purple-orange-yellow ramp

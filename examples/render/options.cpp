@@ -6,7 +6,6 @@
 #include <cxxopts.hpp>
 
 #include "kdpack/error.hpp"
-#include "kdpack/kd_tree.hpp"
 #include "kdpack_tools/camera.hpp"
 
 namespace kdpack::render {
@@ -43,9 +42,6 @@ int positive(const cxxopts::ParseResult& result, const char* name, int max) {
 } // namespace
 
 std::optional<RenderOptions> parse_options(int argc, char** argv) {
-    const std::string stats_note = KdTree::kStatsEnabled
-                                       ? "this binary has the counters"
-                                       : "needs a build with -DKDPACK_STATS=ON; this one has none";
     cxxopts::Options spec("kdpack-render",
                           "Renders a triangle scene with kdpack (or Embree) and writes a PNG:\n"
                           "ambient occlusion plus one point light with shadows; 16-ray packets "
@@ -69,7 +65,7 @@ std::optional<RenderOptions> parse_options(int argc, char** argv) {
         ("diff", "render with both backends, write OUT-embree.png and OUT-diff.png and "
                  "print the number of differing pixels")
         ("debug", "debug view instead of shading: normals, depth, or steps (heat map of "
-                  "kd-tree nodes visited per pixel; " + stats_note + ")",
+                  "kd-tree nodes visited per pixel)",
                   cxxopts::value<std::string>())
         ("no-progress", "never draw the progress bar")
         ("h,help", "print this help");
@@ -110,11 +106,6 @@ std::optional<RenderOptions> parse_options(int argc, char** argv) {
     options.diff = result.count("diff") != 0;
     if (result.count("debug") != 0) options.kind = parse_kind(result["debug"].as<std::string>());
     options.progress = result.count("no-progress") == 0;
-    if (options.kind == ImageKind::steps && !KdTree::kStatsEnabled)
-        throw std::invalid_argument(
-            "--debug steps needs the kd-tree traversal counters, which this build does not "
-            "have: reconfigure with -DKDPACK_STATS=ON (cmake -S . -B build-stats "
-            "-DKDPACK_STATS=ON) and rebuild kdpack-render");
     if (options.kind == ImageKind::steps && options.backend == BackendKind::embree)
         throw std::invalid_argument("--debug steps counts kdpack's kd-tree steps: use "
                                     "--backend kdpack");

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <limits>
 
-#include "kdpack/parallel.hpp"
 #include "kdpack_tools/fp_mode.hpp"
+#include "kdpack_tools/parallel.hpp"
 #include "kdpack_tools/random.hpp"
 #include "progress.hpp"
 

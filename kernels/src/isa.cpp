@@ -6,6 +6,7 @@
 #include <string>
 
 #include "kdpack/error.hpp"
+#include "simd/isa_traits.hpp"
 
 namespace kdpack {
 namespace {
@@ -84,11 +85,11 @@ int isa_width(Isa isa) noexcept {
     case Isa::scalar:
         return 1;
     case Isa::sse4:
-        return 4;
+        return simd::IsaTraits<Isa::sse4>::kWidth;
     case Isa::avx2:
-        return 8;
+        return simd::IsaTraits<Isa::avx2>::kWidth;
     case Isa::avx512:
-        return 16;
+        return simd::IsaTraits<Isa::avx512>::kWidth;
     }
     return 1;
 }

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "kdpack/kd_node.hpp"
+#include "kd_node.hpp"
 
 namespace kdpack {
 namespace {

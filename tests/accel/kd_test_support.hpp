@@ -14,8 +14,8 @@
 #include <gtest/gtest.h>
 #include <tbb/parallel_for.h>
 
+#include "kd_tree.hpp"
 #include "kdpack/box.hpp"
-#include "kdpack/kd_tree.hpp"
 #include "kdpack/mesh.hpp"
 #include "kdpack/ray.hpp"
 #include "kdpack/triangle_accel.hpp"

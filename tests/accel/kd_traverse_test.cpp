@@ -213,31 +213,53 @@ TEST(KdTraverse, EmptyTreesMiss) {
         Hit hit;
         EXPECT_FALSE(tree->intersect(ray, hit));
         EXPECT_FALSE(tree->occluded(ray));
-        KdTraversalStats stats;
+        TraversalStats stats;
         EXPECT_FALSE(tree->intersect(ray, hit, stats));
         EXPECT_EQ(stats.triangle_tests, 0u);
+        EXPECT_EQ(stats.packets, 0u);
     }
 }
 
-TEST(KdTraverse, StatisticsCountOnlyWhenEnabled) {
+// The counting traversal finds what the plain one finds and counts a ray as a packet of one:
+// every visited node is one lane step, every triangle test one lane test.
+TEST(KdTraverse, StatisticsCountTheWalkOfARay) {
     const TestMesh mesh = test::random_soup(2000, 3);
     const KdTree tree = KdTree::build(mesh.view());
-    KdTraversalStats stats;
+    TraversalStats stats;
     Ray ray = Ray::half_line({-1, 0.5f, 0.5f}, {1, 0, 0});
     Hit with_stats, without;
     Ray copy = ray;
     const bool hit = tree.intersect(ray, with_stats, stats);
-    EXPECT_EQ(hit, tree.intersect(copy, without));
+    ASSERT_TRUE(hit);
+    EXPECT_TRUE(tree.intersect(copy, without));
     EXPECT_EQ(with_stats.prim, without.prim);
-    KdTraversalStats shadow;
-    EXPECT_EQ(tree.occluded(copy, shadow), hit);
-    if constexpr (KdTree::kStatsEnabled) {
-        EXPECT_GT(stats.inner_steps, 0u);
-        EXPECT_GT(stats.leaves, 0u);
-        EXPECT_GT(stats.triangle_tests, 0u);
-    } else {
-        EXPECT_EQ(stats.inner_steps + stats.leaves + stats.triangle_tests, 0u);
-    }
+    EXPECT_EQ(stats.rays, 1u);
+    EXPECT_EQ(stats.packets, 1u);
+    EXPECT_GT(stats.inner_steps, 0u);
+    EXPECT_GT(stats.leaves, 0u);
+    EXPECT_GT(stats.triangle_tests, 0u);
+    EXPECT_EQ(stats.lane_triangle_tests, stats.triangle_tests);
+    EXPECT_EQ(stats.active_lane_steps, stats.inner_steps + stats.leaves);
+
+    // Occlusion stops at the first hit: never more work than the closest hit. A second ray
+    // adds to the same counters.
+    TraversalStats shadow;
+    EXPECT_TRUE(tree.occluded(Ray::half_line({-1, 0.5f, 0.5f}, {1, 0, 0}), shadow));
+    EXPECT_LE(shadow.inner_steps, stats.inner_steps);
+    EXPECT_LE(shadow.triangle_tests, stats.triangle_tests);
+    const TraversalStats once = stats;
+    Ray again = Ray::half_line({-1, 0.5f, 0.5f}, {1, 0, 0});
+    tree.intersect(again, with_stats, stats);
+    EXPECT_EQ(stats.rays, 2 * once.rays);
+    EXPECT_EQ(stats.inner_steps, 2 * once.inner_steps);
+
+    // A zero direction is not a ray (as for packets); a NaN origin is one that enters nothing.
+    TraversalStats bad;
+    tree.occluded(Ray::half_line({0, 0, 0}, {0, 0, 0}), bad);
+    EXPECT_EQ(bad.rays, 0u);
+    tree.occluded(Ray::half_line({std::nanf(""), 0, 0}, {1, 0, 0}), bad);
+    EXPECT_EQ(bad.rays, 1u);
+    EXPECT_EQ(bad.packets, 0u);
 }
 
 } // namespace

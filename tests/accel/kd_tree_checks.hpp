@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "kd_test_support.hpp"
-#include "kdpack/kd_tree.hpp"
+#include "kd_tree.hpp"
 
 namespace kdpack::test {
 

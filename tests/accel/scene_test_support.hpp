@@ -14,6 +14,7 @@
 #include "kdpack/packet.hpp"
 #include "kdpack/ray.hpp"
 #include "kdpack/scene.hpp"
+#include "scene_state.hpp"
 
 namespace kdpack::test {
 
@@ -79,7 +80,7 @@ inline std::vector<Ray> split_plane_rays(const Scene& scene, std::size_t count, 
     std::mt19937 rng(seed);
     std::uniform_real_distribution<float> unit(0.0f, 1.0f);
     std::vector<std::pair<int, float>> splits;
-    for (const KdNode& node : scene.tree().nodes())
+    for (const KdNode& node : kdpack::detail::scene_tree(scene).nodes())
         if (!node.is_leaf()) splits.emplace_back(node.axis(), node.split());
     std::vector<Ray> rays;
     if (splits.empty()) return rays;

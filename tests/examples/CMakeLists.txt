@@ -26,15 +26,11 @@ if(KDPACK_BUILD_EXAMPLES AND KDPACK_WITH_TOOLS AND KDPACK_WITH_EMBREE)
            COMMAND kdpack-render ${render_args} --diff -o ${CMAKE_CURRENT_BINARY_DIR}/blocks.png)
   set_tests_properties(example_render_diff PROPERTIES LABELS "examples" TIMEOUT 60
                        PASS_REGULAR_EXPRESSION "\ndiff: [0-9] of 4096 pixels differ")
-  # The step heat map needs -DKDPACK_STATS=ON; without it the binary must say so clearly.
+  # The step heat map counts with the query context's stats in the default build.
   add_test(NAME example_render_steps
            COMMAND kdpack-render ${render_args} --debug steps
                    -o ${CMAKE_CURRENT_BINARY_DIR}/blocks-steps.png)
-  if(KDPACK_STATS)
-    set(steps_expected "steps \\(inner nodes \\+ leaves\\) per pixel: min [0-9]+")
-  else()
-    set(steps_expected "--debug steps needs the kd-tree traversal counters.*-DKDPACK_STATS=ON")
-  endif()
   set_tests_properties(example_render_steps PROPERTIES LABELS "examples" TIMEOUT 60
-                       PASS_REGULAR_EXPRESSION "${steps_expected}")
+                       PASS_REGULAR_EXPRESSION
+                       "steps \\(inner nodes \\+ leaves\\) per pixel: min [0-9]+, .*max [1-9]")
 endif()

@@ -10,10 +10,11 @@
 #include <string>
 #include <vector>
 
-#include "kdpack/kd_node.hpp"
+#include "kd_node.hpp"
 #include "kdpack/scene.hpp"
 #include "kdpack/triangle_accel.hpp"
 #include "scene_queries.hpp"
+#include "scene_state.hpp"
 
 using namespace kdpack;
 using namespace kdpack::test;
@@ -48,7 +49,7 @@ Soup lattice() {
 // The split planes (axis, position) of the scene's inner nodes.
 std::vector<std::pair<int, float>> split_planes(const Scene& scene) {
     std::vector<std::pair<int, float>> out;
-    for (const KdNode& node : scene.tree().nodes())
+    for (const KdNode& node : kdpack::detail::scene_tree(scene).nodes())
         if (!node.is_leaf()) out.emplace_back(node.axis(), node.split());
     return out;
 }

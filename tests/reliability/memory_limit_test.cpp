@@ -10,8 +10,8 @@
 #include <span>
 #include <string>
 
+#include "kd_tree.hpp"
 #include "kdpack/error.hpp"
-#include "kdpack/kd_tree.hpp"
 #include "kdpack/scene.hpp"
 #include "kdpack_tools/procedural.hpp"
 

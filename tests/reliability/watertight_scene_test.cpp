@@ -14,6 +14,7 @@
 #include "kdpack/triangle_accel.hpp"
 #include "kdpack/triangle_watertight.hpp"
 #include "scene_queries.hpp"
+#include "scene_state.hpp"
 
 using namespace kdpack;
 using namespace kdpack::test;
@@ -123,11 +124,11 @@ TEST(WatertightScene, LeafBlocksMirrorTheProjectionBlocks) {
     const Scene fast(soup.view());
     const Scene tight(soup.view(), options);
     EXPECT_FALSE(fast.watertight());
-    EXPECT_TRUE(fast.tree().watertight_blocks().empty());
+    EXPECT_TRUE(kdpack::detail::scene_tree(fast).watertight_blocks().empty());
     EXPECT_EQ(fast.report().watertight_block_bytes, 0u);
 
-    const auto blocks = tight.tree().blocks();
-    const auto wblocks = tight.tree().watertight_blocks();
+    const auto blocks = kdpack::detail::scene_tree(tight).blocks();
+    const auto wblocks = kdpack::detail::scene_tree(tight).watertight_blocks();
     ASSERT_EQ(wblocks.size(), blocks.size());
     const MeshView view = soup.view();
     for (std::size_t b = 0; b < blocks.size(); ++b) {

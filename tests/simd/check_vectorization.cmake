@@ -1,34 +1,39 @@
-# Vectorization guard, layer 2: inspects the object code of one ISA's kernels.
+# Vectorization guard, layer 2: inspects the object code of one ISA's hot loops.
 #
-#   cmake -DOBJDUMP=<objdump> -DOBJECT=<isa_<isa>.cpp.o> -DISA=<sse4|avx2|avx512>
-#         -DENTRY_POINTS=<kernels/include/kdpack/simd/entry_points.inc> -P check_vectorization.cmake
+#   cmake -DOBJDUMP=<objdump> -DOBJECT=<object file(s)> -DISA=<sse4|avx2|avx512>
+#         -DSYMBOLS=<symbol prefix> -DAT_LEAST=<n> -P check_vectorization.cmake
 #
-# For every entry point declared in entry_points.inc, finds the function
-# kdpack::simd::<ISA>::<kernel> in `objdump -d -r -C` of OBJECT and fails unless
+# Checks every function of `objdump -d -r -C` of OBJECT whose demangled name starts with
+# SYMBOLS (the kernel entry points kdpack::simd::IsaKernels<...>::*, the packet traversal
+# void kdpack::simd::traverse_kd_packets<...>) and fails unless
+#   0. at least AT_LEAST such functions are there (an inlined or renamed hot loop would
+#      otherwise escape the check);
 #   1. it contains packed single-precision arithmetic (add/sub/mul/div/min/max/sqrt/rcp/rsqrt,
 #      FMA forms) on registers of the ISA's width (xmm for sse4, ymm for avx2, zmm for avx512):
-#      at least kMinLoopOps of them inside its loops for kernels that loop over a span of
-#      triangles or blocks, at least kMinBodyOps in the body of the others (box, sphere);
+#      at least kMinLoopOps of them inside its loops for functions that loop over a span of
+#      triangles, blocks or nodes (a std::span parameter), at least kMinBodyOps in the body of
+#      the others (box, sphere);
 #   2. it transfers control to no other function: no `call` (direct or indirect) and no tail
 #      `jmp` out of the function, except to the names in kAllowedCalls.
 # "Its loops" are the address ranges spanned by its backward branches, which is where GCC and
 # Clang place a loop body whatever the block order. The body includes the function's
 # `[clone .cold]` part (unlikely paths moved to .text.unlikely).
-# Prints one summary line per kernel; exits with an error if any kernel fails.
+# Prints one summary line per function; exits with an error if any function fails.
 cmake_minimum_required(VERSION 3.25)
 
-# Floors well below what the kernels contain (with GCC 12 and Clang 14 at -O1..-O3: 23 packed
-# operations in each triangle loop, 15-27 in the box, 37-42 in the sphere; FMA contraction
-# would merge about 9 of the 23): low enough that instruction selection, contraction or
-# unrolling choices cannot trip them, high enough that a loop whose triangle test fell back
-# to scalar code fails even when the packet set-up around it (3 packed divisions) did not.
+# Floors well below what the hot loops contain (with GCC 12 and Clang 14 at -O1..-O3: 23
+# packed operations in each triangle loop, 15-27 in the box, 37-42 in the sphere; FMA
+# contraction would merge about 9 of the 23): low enough that instruction selection,
+# contraction or unrolling choices cannot trip them, high enough that a loop whose triangle
+# test fell back to scalar code fails even when the packet set-up around it (3 packed
+# divisions) did not.
 set(kMinLoopOps 8)
 set(kMinBodyOps 4)
 # __stack_chk_fail: hardened toolchains (e.g. Ubuntu's default -fstack-protector-strong) call
 # it on the failing exit path of functions with stack arrays; it is never in a loop.
 set(kAllowedCalls __stack_chk_fail)
 
-foreach(var OBJDUMP OBJECT ISA ENTRY_POINTS)
+foreach(var OBJDUMP OBJECT ISA SYMBOLS AT_LEAST)
   if(NOT DEFINED ${var})
     message(FATAL_ERROR "check_vectorization: -D${var}=... is required")
   endif()
@@ -42,28 +47,8 @@ elseif(ISA STREQUAL "avx512")
 else()
   message(FATAL_ERROR "check_vectorization: ISA must be sse4, avx2 or avx512, not '${ISA}'")
 endif()
-
-# The kernels to check: every function declared in entry_points.inc (declarations end with
-# ';'); those taking a std::span loop over it.
-file(READ "${ENTRY_POINTS}" decls)
-string(REGEX REPLACE "//[^\n]*" "" decls "${decls}")
-set(kernels "")
-foreach(decl IN LISTS decls) # the file's ';' split it into declarations
-  if(decl MATCHES "([a-z_0-9]+)\\(")
-    set(name "${CMAKE_MATCH_1}")
-    list(APPEND kernels ${name})
-    set(loops_${name} FALSE)
-    foreach(class xmm ymm zmm)
-      set(count_${name}_${class} 0)
-    endforeach()
-    if(decl MATCHES "std::span")
-      set(loops_${name} TRUE)
-    endif()
-  endif()
-endforeach()
-if(NOT kernels)
-  message(FATAL_ERROR "check_vectorization: no entry points found in ${ENTRY_POINTS}")
-endif()
+# SYMBOLS as a regular expression matched at the start of a demangled name.
+string(REGEX REPLACE "([][+.*()^$?|\\])" "\\\\\\1" symbols_re "${SYMBOLS}")
 
 execute_process(COMMAND "${OBJDUMP}" -d -r --no-show-raw-insn -C "${OBJECT}"
                 OUTPUT_VARIABLE dump ERROR_VARIABLE dump_error RESULT_VARIABLE dump_result)
@@ -79,23 +64,34 @@ string(REPLACE "\n" ";" dump "${dump}")
 set(arith_re "^v?(add|sub|mul|div|min|max|sqrt|rcp|rsqrt|rcp14|rsqrt14|rcp28|rsqrt28|addsub|hadd|hsub|fn?madd(132|213|231)|fn?msub(132|213|231)|fmaddsub(132|213|231)|fmsubadd(132|213|231))ps$")
 set(prefix_re "^(bnd|notrack|lock|rep|repz|repnz|data16|cs|ds) +")
 
-set(current "") # kernel whose body is being read ("" outside the kernels)
+# Functions are numbered f0, f1, ... in the order found; `names` holds their demangled names.
+set(names "")
+set(current "") # the function whose body is being read ("" outside the checked ones)
 set(last_branch "")
 foreach(line IN LISTS dump)
   if(line MATCHES "^[0-9a-f]+ <(.*)>:$")
-    # A symbol: one of our kernels (or its cold part), or some other function.
+    # A symbol: one of the checked functions (or its cold part), or some other function.
     set(symbol "${CMAKE_MATCH_1}")
     set(current "")
-    if(symbol MATCHES "^kdpack::simd::${ISA}::([a-z_0-9]+)\\(")
-      set(name "${CMAKE_MATCH_1}")
-      if(name IN_LIST kernels)
-        set(current ${name})
-        set(cold FALSE)
-        if(symbol MATCHES "\\(clone \\.cold\\)$")
-          set(cold TRUE)
-        else()
-          set(found_${name} TRUE)
-        endif()
+    set(cold FALSE)
+    if(symbol MATCHES "^(.*) \\(clone \\.cold\\)$")
+      set(symbol "${CMAKE_MATCH_1}")
+      set(cold TRUE)
+    endif()
+    string(FIND "${symbol}" "${SYMBOLS}" at)
+    if(at EQUAL 0)
+      list(FIND names "${symbol}" id)
+      if(id EQUAL -1)
+        list(LENGTH names id)
+        list(APPEND names "${symbol}")
+        foreach(class xmm ymm zmm)
+          set(count_f${id}_${class} 0)
+        endforeach()
+      endif()
+      set(current f${id})
+      set(base_${current} "${symbol}")
+      if(NOT cold)
+        set(found_${current} TRUE)
       endif()
     endif()
     set(last_branch "")
@@ -129,9 +125,11 @@ foreach(line IN LISTS dump)
       # our cold part, or a tail call) or it names another function. Indirect jumps are
       # switch tables.
       set(last_branch jump)
-      if(operands MATCHES "^[0-9a-f]+ <(.*)>$"
-         AND NOT CMAKE_MATCH_1 MATCHES "^kdpack::simd::${ISA}::${current}\\(")
-        list(APPEND calls_${current} "${operands}")
+      if(operands MATCHES "^[0-9a-f]+ <(.*)>$")
+        string(FIND "${CMAKE_MATCH_1}" "${base_${current}}" at)
+        if(NOT at EQUAL 0)
+          list(APPEND calls_${current} "${operands}")
+        endif()
       endif()
     endif()
     # Backward branches (to a lower address in the same section) close a loop.
@@ -149,8 +147,7 @@ foreach(line IN LISTS dump)
     if(last_branch STREQUAL "call")
       list(POP_BACK calls_${current})
       list(APPEND calls_${current} "${target}")
-    elseif(target MATCHES "^\\.text\\.unlikely"
-           OR target MATCHES "^kdpack::simd::${ISA}::${current}\\(.*\\(clone \\.cold\\)$")
+    elseif(target MATCHES "^\\.text\\.unlikely" OR target STREQUAL "${base_${current}} (clone .cold)")
       # A jump into the function's own cold part: not a call.
     else()
       list(APPEND calls_${current} "${target}")
@@ -160,33 +157,44 @@ foreach(line IN LISTS dump)
 endforeach()
 
 set(failures 0)
-message(STATUS "vectorization check of ${ISA} (${reg}) in ${OBJECT}")
-foreach(name IN LISTS kernels)
+list(LENGTH names found)
+message(STATUS "vectorization check of ${ISA} (${reg}) in ${OBJECT}: ${found} function(s) "
+               "named ${SYMBOLS}...")
+if(found LESS AT_LEAST)
+  message(STATUS "  FAIL: ${found} function(s) found, at least ${AT_LEAST} expected: a hot loop "
+                 "was inlined into a caller or renamed, so this check no longer sees it")
+  math(EXPR failures "${failures} + 1")
+endif()
+set(index 0)
+foreach(name IN LISTS names)
+  set(f f${index})
+  math(EXPR index "${index} + 1")
   set(problems "")
-  if(NOT found_${name})
-    string(APPEND problems " symbol kdpack::simd::${ISA}::${name} not found;")
+  if(NOT found_${f})
+    string(APPEND problems " only a cold part found;")
   endif()
-  set(ops ${count_${name}_${reg}})
+  set(ops ${count_${f}_${reg}})
   set(other "")
   foreach(class xmm ymm zmm)
-    if(NOT class STREQUAL reg AND count_${name}_${class})
-      string(APPEND other " ${class}:${count_${name}_${class}}")
+    if(NOT class STREQUAL reg AND count_${f}_${class})
+      string(APPEND other " ${class}:${count_${f}_${class}}")
     endif()
   endforeach()
   # Packed operations of the right width inside the loop ranges.
   set(in_loops 0)
-  foreach(op IN LISTS ops_${name})
-    set(index 0)
-    foreach(from IN LISTS loops_from_${name})
-      list(GET loops_to_${name} ${index} to)
-      math(EXPR index "${index} + 1")
+  foreach(op IN LISTS ops_${f})
+    set(loop 0)
+    foreach(from IN LISTS loops_from_${f})
+      list(GET loops_to_${f} ${loop} to)
+      math(EXPR loop "${loop} + 1")
       if(op GREATER_EQUAL from AND op LESS_EQUAL to)
         math(EXPR in_loops "${in_loops} + 1")
         break()
       endif()
     endforeach()
   endforeach()
-  if(loops_${name})
+  string(FIND "${name}" "std::span" takes_span)
+  if(NOT takes_span EQUAL -1)
     set(where "loops: ${in_loops}")
     if(in_loops LESS kMinLoopOps)
       string(APPEND problems " ${in_loops} packed ${reg} ops in its loops (< ${kMinLoopOps});")
@@ -198,13 +206,13 @@ foreach(name IN LISTS kernels)
     endif()
   endif()
   set(bad_calls "")
-  foreach(call IN LISTS calls_${name})
+  foreach(call IN LISTS calls_${f})
     string(REGEX REPLACE "\\(.*$" "" callee "${call}")
     if(NOT callee IN_LIST kAllowedCalls)
       list(APPEND bad_calls "${call}")
     endif()
   endforeach()
-  list(LENGTH calls_${name} n_calls)
+  list(LENGTH calls_${f} n_calls)
   list(LENGTH bad_calls n_bad)
   math(EXPR n_allowed "${n_calls} - ${n_bad}")
   set(allowed "")
@@ -221,12 +229,12 @@ foreach(name IN LISTS kernels)
     set(verdict "FAIL:${problems}")
     math(EXPR failures "${failures} + 1")
   endif()
-  string(LENGTH "${name}" len)
-  math(EXPR pad "27 - ${len}")
-  string(REPEAT " " ${pad} spaces)
-  message(STATUS "  ${ISA} ${name}${spaces} packed-ps ${reg}: ${ops} (${where})"
-                 "  other:${other}  calls: ${n_bad}${allowed}  ${verdict}")
+  # The name without its parameter list, for the log.
+  string(REGEX REPLACE "\\((kdpack|std|unsigned|float|int|bool|const|xsimd)[^<]*$" "" short "${name}")
+  string(REGEX REPLACE "\\(std::span.*$" "" short "${short}")
+  message(STATUS "  ${short}: packed-ps ${reg}: ${ops} (${where})  other:${other}"
+                 "  calls: ${n_bad}${allowed}  ${verdict}")
 endforeach()
 if(failures GREATER 0)
-  message(FATAL_ERROR "check_vectorization: ${failures} ${ISA} kernel(s) failed (see above)")
+  message(FATAL_ERROR "check_vectorization: ${failures} ${ISA} check(s) failed (see above)")
 endif()

@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "equivalence_support.hpp"
+#include "kdpack/kernels.hpp"
 #include "kdpack/packet.hpp"
-#include "kdpack/simd/kernels.hpp"
 #include "kdpack/slab.hpp"
 #include "kdpack/sphere.hpp"
 
@@ -190,7 +190,7 @@ void check_convex(std::mt19937& rng, const Scale& s, const Primitive& primitive,
 
 template <int W>
 void check_isa(Isa isa) {
-    const simd::Kernels<W>& k = simd::kernels<W>(isa);
+    const KernelTable<W>& k = kernels<W>(isa);
     std::mt19937 rng(7u + static_cast<unsigned>(isa));
     std::size_t box_rays = 0, box_hits = 0, sphere_rays = 0, sphere_hits = 0, failures = 0;
     for (const Scale& s : kScales) {

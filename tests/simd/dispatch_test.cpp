@@ -1,4 +1,4 @@
-// simd::kernels<W>(isa) and simd::kernels<W>(): the right table per ISA and width, clear
+// kernels<W>(isa) and kernels<W>(): the right table per ISA and width, clear
 // errors for impossible requests, and KDPACK_ISA forcing a lower ISA.
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <string>
 
 #include "kdpack/error.hpp"
-#include "kdpack/simd/kernels.hpp"
+#include "kdpack/kernels.hpp"
 
 using namespace kdpack;
 
@@ -47,30 +47,29 @@ class ScopedIsaEnv {
 } // namespace
 
 TEST(Dispatch, ScalarTableExistsAtEveryWidth) {
-    EXPECT_EQ(simd::kernels<4>(Isa::scalar).isa, Isa::scalar);
-    EXPECT_EQ(simd::kernels<8>(Isa::scalar).isa, Isa::scalar);
-    EXPECT_EQ(simd::kernels<16>(Isa::scalar).isa, Isa::scalar);
+    EXPECT_EQ(kernels<4>(Isa::scalar).isa, Isa::scalar);
+    EXPECT_EQ(kernels<8>(Isa::scalar).isa, Isa::scalar);
+    EXPECT_EQ(kernels<16>(Isa::scalar).isa, Isa::scalar);
 }
 
-TEST(Dispatch, SimdTablesPointAtTheNamedEntryPoints) {
-    if (isa_supported(Isa::sse4)) {
-        const auto& k = simd::kernels<4>(Isa::sse4);
-        EXPECT_EQ(k.isa, Isa::sse4);
-        EXPECT_EQ(k.intersect_packet_triangles, &simd::sse4::intersect_packet_triangles);
-        EXPECT_EQ(k.intersect_packet_sphere, &simd::sse4::intersect_packet_sphere);
-    }
-    if (isa_supported(Isa::avx2)) {
-        const auto& k = simd::kernels<8>(Isa::avx2);
-        EXPECT_EQ(k.isa, Isa::avx2);
-        EXPECT_EQ(k.intersect_ray_blocks, &simd::avx2::intersect_ray_blocks);
-        EXPECT_EQ(k.occluded_packet_blocks, &simd::avx2::occluded_packet_blocks);
-    }
-    if (isa_supported(Isa::avx512)) {
-        const auto& k = simd::kernels<16>(Isa::avx512);
-        EXPECT_EQ(k.isa, Isa::avx512);
-        EXPECT_EQ(k.intersect_packet_blocks, &simd::avx512::intersect_packet_blocks);
-        EXPECT_EQ(k.intersect_packet_box, &simd::avx512::intersect_packet_box);
-    }
+// Every SIMD table is its ISA's own: tagged with it, and no entry is the scalar reference's.
+template <int W>
+void expect_simd_table(Isa isa) {
+    const KernelTable<W>& k = kernels<W>(isa);
+    const KernelTable<W>& scalar = kernels<W>(Isa::scalar);
+    EXPECT_EQ(k.isa, isa);
+    EXPECT_NE(k.intersect_packet_triangles, scalar.intersect_packet_triangles);
+    EXPECT_NE(k.occluded_packet_blocks, scalar.occluded_packet_blocks);
+    EXPECT_NE(k.intersect_ray_watertight_blocks, scalar.intersect_ray_watertight_blocks);
+    EXPECT_NE(k.intersect_packet_sphere, scalar.intersect_packet_sphere);
+    EXPECT_NE(k.intersect_packet_triangles, nullptr);
+    EXPECT_NE(k.occluded_packet_watertight_blocks, nullptr);
+}
+
+TEST(Dispatch, SimdTablesAreTheirIsasOwn) {
+    if (isa_supported(Isa::sse4)) expect_simd_table<4>(Isa::sse4);
+    if (isa_supported(Isa::avx2)) expect_simd_table<8>(Isa::avx2);
+    if (isa_supported(Isa::avx512)) expect_simd_table<16>(Isa::avx512);
 }
 
 TEST(Dispatch, WrongWidthOrUnsupportedIsaIsAClearError) {
@@ -78,46 +77,46 @@ TEST(Dispatch, WrongWidthOrUnsupportedIsaIsAClearError) {
         const ErrorCode expected =
             isa_supported(isa) ? ErrorCode::invalid_argument : ErrorCode::unsupported_isa;
         if (isa != Isa::sse4) {
-            EXPECT_EQ(error_of([&] { simd::kernels<4>(isa); }), expected);
+            EXPECT_EQ(error_of([&] { kernels<4>(isa); }), expected);
         }
         if (isa != Isa::avx2) {
-            EXPECT_EQ(error_of([&] { simd::kernels<8>(isa); }), expected);
+            EXPECT_EQ(error_of([&] { kernels<8>(isa); }), expected);
         }
         if (isa != Isa::avx512) {
-            EXPECT_EQ(error_of([&] { simd::kernels<16>(isa); }), expected);
+            EXPECT_EQ(error_of([&] { kernels<16>(isa); }), expected);
         }
     }
     if (!isa_supported(Isa::avx512)) {
-        EXPECT_EQ(error_of([] { simd::kernels<16>(Isa::avx512); }), ErrorCode::unsupported_isa);
+        EXPECT_EQ(error_of([] { kernels<16>(Isa::avx512); }), ErrorCode::unsupported_isa);
     }
 }
 
 TEST(Dispatch, DefaultIsTheWidestAllowedByTheMachine) {
     const ScopedIsaEnv env(nullptr);
-    EXPECT_EQ(simd::kernels<4>().isa, isa_supported(Isa::sse4) ? Isa::sse4 : Isa::scalar);
-    EXPECT_EQ(simd::kernels<8>().isa, isa_supported(Isa::avx2) ? Isa::avx2 : Isa::scalar);
-    EXPECT_EQ(simd::kernels<16>().isa, isa_supported(Isa::avx512) ? Isa::avx512 : Isa::scalar);
+    EXPECT_EQ(kernels<4>().isa, isa_supported(Isa::sse4) ? Isa::sse4 : Isa::scalar);
+    EXPECT_EQ(kernels<8>().isa, isa_supported(Isa::avx2) ? Isa::avx2 : Isa::scalar);
+    EXPECT_EQ(kernels<16>().isa, isa_supported(Isa::avx512) ? Isa::avx512 : Isa::scalar);
 }
 
 TEST(Dispatch, KdpackIsaForcesALowerIsa) {
     {
         const ScopedIsaEnv env("scalar");
-        EXPECT_EQ(simd::kernels<4>().isa, Isa::scalar);
-        EXPECT_EQ(simd::kernels<8>().isa, Isa::scalar);
-        EXPECT_EQ(simd::kernels<16>().isa, Isa::scalar);
+        EXPECT_EQ(kernels<4>().isa, Isa::scalar);
+        EXPECT_EQ(kernels<8>().isa, Isa::scalar);
+        EXPECT_EQ(kernels<16>().isa, Isa::scalar);
     }
     if (isa_supported(Isa::sse4)) {
         const ScopedIsaEnv env("sse4");
-        EXPECT_EQ(simd::kernels<4>().isa, Isa::sse4);
-        EXPECT_EQ(simd::kernels<8>().isa, Isa::scalar);
-        EXPECT_EQ(simd::kernels<16>().isa, Isa::scalar);
+        EXPECT_EQ(kernels<4>().isa, Isa::sse4);
+        EXPECT_EQ(kernels<8>().isa, Isa::scalar);
+        EXPECT_EQ(kernels<16>().isa, Isa::scalar);
     }
     if (isa_supported(Isa::avx512)) {
         const ScopedIsaEnv env("avx512");
-        EXPECT_EQ(simd::kernels<4>().isa, Isa::sse4); // a narrower packet still gets SIMD
-        EXPECT_EQ(simd::kernels<8>().isa, Isa::avx2);
-        EXPECT_EQ(simd::kernels<16>().isa, Isa::avx512);
+        EXPECT_EQ(kernels<4>().isa, Isa::sse4); // a narrower packet still gets SIMD
+        EXPECT_EQ(kernels<8>().isa, Isa::avx2);
+        EXPECT_EQ(kernels<16>().isa, Isa::avx512);
     }
     const ScopedIsaEnv bogus("avx1024");
-    EXPECT_EQ(error_of([] { simd::kernels<8>(); }), ErrorCode::unsupported_isa);
+    EXPECT_EQ(error_of([] { kernels<8>(); }), ErrorCode::unsupported_isa);
 }

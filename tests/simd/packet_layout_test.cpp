@@ -13,8 +13,8 @@
 #include <embree3/rtcore.h>
 #include <embree3/rtcore_ray.h>
 
+#include "kdpack/kernels.hpp"
 #include "kdpack/packet.hpp"
-#include "kdpack/simd/kernels.hpp"
 #include "kdpack/triangle_accel.hpp"
 
 using namespace kdpack;
@@ -120,7 +120,7 @@ TEST(PacketLayout, EmbreeTracesKdpackPacketsLikeKdpack) {
         {std::span(terrain.positions).first(3 * vertex_count), terrain.indices}, nullptr);
     ASSERT_EQ(tris.size(), terrain.indices.size() / 3);
 
-    const simd::Kernels<8>& kernels = simd::kernels<8>(Isa::avx2);
+    const KernelTable<8>& table = kernels<8>(Isa::avx2);
     int compared = 0;
     for (int p = 0; p < 64; ++p) {
         alignas(64) RayHit8 ours;
@@ -147,7 +147,7 @@ TEST(PacketLayout, EmbreeTracesKdpackPacketsLikeKdpack) {
         RayHit8 from_embree;
         std::memcpy(&from_embree, &theirs, sizeof from_embree);
 
-        kernels.intersect_packet_triangles(ours.ray, ours.hit, 0xffu, tris);
+        table.intersect_packet_triangles(ours.ray, ours.hit, 0xffu, tris);
         for (int i = 0; i < 8; ++i) {
             EXPECT_EQ(ours.hit.prim_id[i], from_embree.hit.prim_id[i]) << "packet " << p;
             if (ours.hit.prim_id[i] == kInvalidPrim) continue;

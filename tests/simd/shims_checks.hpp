@@ -1,5 +1,5 @@
-// Checks of kdpack/simd/shims.hpp for one arch, compiled into one TU per ISA (shims_<isa>.cpp)
-// with that ISA's flags. Returns a description of every failed check.
+// Checks of simd/shims.hpp for one arch, compiled into the TU generated per ISA from
+// isa_checks.cpp.in with that ISA's flags. Returns a description of every failed check.
 #pragma once
 
 #include <cmath>
@@ -8,12 +8,12 @@
 #include <string>
 #include <vector>
 
-#include "kdpack/simd/shims.hpp"
+#include "simd/shims.hpp"
 
 namespace kdpack::test {
 
 template <class Arch>
-std::vector<std::string> shim_failures() {
+std::vector<std::string> shim_failures_of() {
     using namespace kdpack::simd;
     using F = Floats<Arch>;
     constexpr int W = kWidthOf<Arch>;

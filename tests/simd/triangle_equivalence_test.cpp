@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "equivalence_support.hpp"
+#include "kdpack/kernels.hpp"
 #include "kdpack/packet.hpp"
-#include "kdpack/simd/kernels.hpp"
 #include "kdpack/triangle_accel.hpp"
 
 using namespace kdpack;
@@ -220,7 +220,7 @@ bool reference_any(std::span<const PrecomputedTriangle> tris, const Ray& ray) {
 
 template <int W>
 void check_isa(Isa isa) {
-    const simd::Kernels<W>& k = simd::kernels<W>(isa);
+    const KernelTable<W>& k = kernels<W>(isa);
     ASSERT_EQ(k.isa, isa);
     std::mt19937 rng(20261213u + static_cast<unsigned>(isa));
     Coverage packet_tris, ray_blocks, packet_blocks;

@@ -16,10 +16,11 @@
 #include <vector>
 
 #include "equivalence_support.hpp"
+#include "isa_checks.hpp"
+#include "kdpack/kernels.hpp"
 #include "kdpack/packet.hpp"
 #include "kdpack/triangle.hpp"
 #include "kdpack/triangle_watertight.hpp"
-#include "watertight_table.hpp"
 
 using namespace kdpack;
 using namespace kdpack::test;
@@ -353,7 +354,7 @@ struct Counts {
 };
 
 template <int W>
-void compare_on(const WatertightTable<W>& simd, const Inputs& in, std::mt19937& rng,
+void compare_on(const KernelTable<W>& simd, const Inputs& in, std::mt19937& rng,
                 const std::string& where, Counts& counts) {
     WatertightBlockVector<W> blocks;
     append_watertight_blocks<W>(blocks, in.tris);
@@ -373,7 +374,7 @@ void compare_on(const WatertightTable<W>& simd, const Inputs& in, std::mt19937& 
 
         // prepare_watertight: the rows the kernels use, lane by lane (traceable lanes).
         PreparedRows<W> prep;
-        simd.prepare(rays, prep);
+        prepare_watertight_rows<W>(rays, prep);
         for (int i = 0; i < W; ++i) {
             const WatertightRay w = prepare_watertight(ray_at(rays, i));
             ASSERT_TRUE(same_bits(prep.tmin[i], w.tmin) && same_bits(prep.tmax[i], w.tmax))
@@ -389,26 +390,28 @@ void compare_on(const WatertightTable<W>& simd, const Inputs& in, std::mt19937& 
             RayPacket<W> r_ref = rays, r_simd = rays;
             HitPacket<W> h_ref = hits, h_simd = hits;
             const auto m_ref = Reference<W>::intersect_packet(r_ref, h_ref, active, tris);
-            const auto m_simd = simd.intersect_packet_triangles(r_simd, h_simd, active, tris);
+            const auto m_simd =
+                simd.intersect_packet_watertight_triangles(r_simd, h_simd, active, tris);
             ASSERT_EQ(m_ref, m_simd) << where << " packet x triangles mask";
             ASSERT_EQ(diff_packets(r_ref, h_ref, r_simd, h_simd), "")
                 << where << " packet x triangles";
             counts.hits += static_cast<std::size_t>(std::popcount(m_ref));
         }
         ASSERT_EQ(Reference<W>::occluded_packet(rays, active, tris),
-                  simd.occluded_packet_triangles(rays, active, tris))
+                  simd.occluded_packet_watertight_triangles(rays, active, tris))
             << where << " occluded packet x triangles";
         {
             RayPacket<W> r_ref = rays, r_simd = rays;
             HitPacket<W> h_ref = hits, h_simd = hits;
             const auto m_ref = Reference<W>::intersect_packet(r_ref, h_ref, active, lanes);
-            const auto m_simd = simd.intersect_packet_blocks(r_simd, h_simd, active, blocks);
+            const auto m_simd =
+                simd.intersect_packet_watertight_blocks(r_simd, h_simd, active, blocks);
             ASSERT_EQ(m_ref, m_simd) << where << " packet x blocks mask";
             ASSERT_EQ(diff_packets(r_ref, h_ref, r_simd, h_simd), "")
                 << where << " packet x blocks";
         }
         ASSERT_EQ(Reference<W>::occluded_packet(rays, active, lanes),
-                  simd.occluded_packet_blocks(rays, active, blocks))
+                  simd.occluded_packet_watertight_blocks(rays, active, blocks))
             << where << " occluded packet x blocks";
 
         for (int i = 0; i < W; ++i) {
@@ -421,10 +424,10 @@ void compare_on(const WatertightTable<W>& simd, const Inputs& in, std::mt19937& 
                 Hit scratch;
                 occluded_ref = occluded_ref || intersect(t, w, scratch);
             }
-            const bool found_simd = simd.intersect_ray_blocks(ray, h_simd, blocks);
+            const bool found_simd = simd.intersect_ray_watertight_blocks(ray, h_simd, blocks);
             ASSERT_EQ(found_ref, found_simd) << where << " ray x blocks, lane " << i;
             ASSERT_TRUE(same_hit(h_ref, h_simd)) << where << " ray x blocks hit, lane " << i;
-            ASSERT_EQ(occluded_ref, simd.occluded_ray_blocks(ray, blocks))
+            ASSERT_EQ(occluded_ref, simd.occluded_ray_watertight_blocks(ray, blocks))
                 << where << " occluded ray x blocks, lane " << i;
         }
         counts.pairs += 3 * W * in.tris.size();
@@ -432,7 +435,7 @@ void compare_on(const WatertightTable<W>& simd, const Inputs& in, std::mt19937& 
 }
 
 template <int W>
-void compare_isa(const WatertightTable<W>& simd, Isa isa) {
+void compare_isa(const KernelTable<W>& simd, Isa isa) {
     std::mt19937 rng(2013);
     Counts counts;
     std::size_t exact = 0;
@@ -458,9 +461,9 @@ TEST(WatertightEquivalence, EverySupportedIsa) {
     ASSERT_FALSE(isas.empty()) << "no SIMD ISA is supported here: the kernels are untested";
     for (Isa isa : isas) {
         SCOPED_TRACE(isa_name(isa));
-        if (isa == Isa::sse4) compare_isa<4>(watertight_table_sse4(), isa);
-        if (isa == Isa::avx2) compare_isa<8>(watertight_table_avx2(), isa);
-        if (isa == Isa::avx512) compare_isa<16>(watertight_table_avx512(), isa);
+        if (isa == Isa::sse4) compare_isa<4>(kernels<4>(isa), isa);
+        if (isa == Isa::avx2) compare_isa<8>(kernels<8>(isa), isa);
+        if (isa == Isa::avx512) compare_isa<16>(kernels<16>(isa), isa);
     }
 }
 

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "kdpack/error.hpp"
-#include "kdpack/parallel.hpp"
+#include "kdpack_tools/parallel.hpp"
 
 namespace kdpack {
 namespace {

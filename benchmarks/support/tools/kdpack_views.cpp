@@ -14,10 +14,10 @@
 #include <string>
 #include <vector>
 
-#include "kdpack/parallel.hpp"
 #include "kdpack/scene.hpp"
 #include "kdpack_tools/camera.hpp"
 #include "kdpack_tools/mesh_io.hpp"
+#include "kdpack_tools/parallel.hpp"
 #include "kdpack_tools/procedural.hpp"
 #include "kdpack_tools/workloads.hpp"
 

@@ -23,9 +23,9 @@
 #include <span>
 #include <vector>
 
+#include "kdpack/aligned_vector.hpp"
 #include "kdpack/mesh.hpp"
 #include "kdpack/ray.hpp"
-#include "kdpack/simd/aligned_vector.hpp"
 #include "kdpack/vec.hpp"
 
 namespace kdpack {
@@ -93,6 +93,7 @@ bool intersect(const PrecomputedTriangle& tri, const Ray& ray, Hit& hit);
 template <int M>
 struct alignas(kSimdAlignment) TriangleBlock {
     static_assert(M == 4 || M == 8 || M == 16, "blocks match the SIMD widths 4, 8, 16");
+    static constexpr int width = M;
     float n_u[M], n_v[M], n_d[M];
     float b_nu[M], b_nv[M], b_d[M];
     float c_nu[M], c_nv[M], c_d[M];

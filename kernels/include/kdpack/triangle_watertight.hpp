@@ -21,8 +21,8 @@
 #include <span>
 #include <utility>
 
+#include "kdpack/aligned_vector.hpp"
 #include "kdpack/ray.hpp"
-#include "kdpack/simd/aligned_vector.hpp"
 #include "kdpack/vec.hpp"
 
 namespace kdpack {
@@ -172,6 +172,7 @@ inline bool intersect(const WatertightTriangle& tri, const WatertightRay& ray, H
 template <int M>
 struct alignas(kSimdAlignment) WatertightBlock {
     static_assert(M == 4 || M == 8 || M == 16, "blocks match the SIMD widths 4, 8, 16");
+    static constexpr int width = M;
     float vertex[3][3][M]; ///< [corner a, b, c][axis x, y, z][lane]
     std::uint32_t prim[M];
     std::uint32_t valid_mask;

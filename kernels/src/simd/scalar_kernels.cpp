@@ -1,26 +1,36 @@
-#include "scalar_kernels.hpp"
-
+// The Isa::scalar row of every kernel table: each kernel as a loop over lanes calling the
+// scalar references (triangle_accel.hpp, triangle_watertight.hpp, slab.hpp, sphere.hpp), the
+// operations every SIMD entry point reproduces.
 #include "kdpack/slab.hpp"
+#include "simd/kernel_tables.hpp"
 
-namespace kdpack::simd::scalar {
+namespace kdpack::simd {
 namespace {
 
 constexpr bool lane_on(std::uint32_t mask, int i) {
     return ((mask >> i) & 1u) != 0;
 }
 
-template <int W>
+// The projection test's and the watertight test's scalar reference on one ray: Tri is
+// PrecomputedTriangle or WatertightTriangle, Block its block type.
+bool test(const PrecomputedTriangle& tri, const Ray& ray, Hit& hit) {
+    return intersect(tri, ray, hit);
+}
+bool test(const WatertightTriangle& tri, const Ray& ray, Hit& hit) {
+    return intersect(tri, prepare_watertight(ray), hit);
+}
+
+template <int W, class Tri>
 std::uint32_t intersect_packet_triangles(kdpack::RayPacket<W>& rays, kdpack::HitPacket<W>& hits,
-                                         std::uint32_t active,
-                                         std::span<const PrecomputedTriangle> tris) {
+                                         std::uint32_t active, std::span<const Tri> tris) {
     std::uint32_t updated = 0;
     for (int i = 0; i < W; ++i) {
         if (!lane_on(active, i)) continue;
         const Ray ray = ray_at(rays, i);
         Hit hit = hit_at(rays, hits, i);
         bool found = false;
-        for (const PrecomputedTriangle& tri : tris)
-            found |= intersect(tri, ray, hit);
+        for (const Tri& tri : tris)
+            found |= test(tri, ray, hit);
         if (!found) continue;
         set_hit(rays, hits, i, hit);
         updated |= 1u << i;
@@ -28,16 +38,16 @@ std::uint32_t intersect_packet_triangles(kdpack::RayPacket<W>& rays, kdpack::Hit
     return updated;
 }
 
-template <int W>
+template <int W, class Tri>
 std::uint32_t occluded_packet_triangles(const kdpack::RayPacket<W>& rays, std::uint32_t active,
-                                        std::span<const PrecomputedTriangle> tris) {
+                                        std::span<const Tri> tris) {
     std::uint32_t occluded = 0;
     for (int i = 0; i < W; ++i) {
         if (!lane_on(active, i)) continue;
         const Ray ray = ray_at(rays, i);
-        for (const PrecomputedTriangle& tri : tris) {
+        for (const Tri& tri : tris) {
             Hit unbounded;
-            if (intersect(tri, ray, unbounded)) {
+            if (test(tri, ray, unbounded)) {
                 occluded |= 1u << i;
                 break;
             }
@@ -47,47 +57,45 @@ std::uint32_t occluded_packet_triangles(const kdpack::RayPacket<W>& rays, std::u
 }
 
 // One ray against the real lanes of the blocks, in storage order.
-template <int W>
-bool intersect_ray_blocks(const Ray& ray, Hit& hit, std::span<const TriangleBlock<W>> blocks) {
+template <class Block>
+bool intersect_ray_blocks(const Ray& ray, Hit& hit, std::span<const Block> blocks) {
     bool found = false;
-    for (const TriangleBlock<W>& block : blocks)
-        for (int i = 0; i < W; ++i)
-            if (lane_on(block.valid_mask, i)) found |= intersect(block.lane(i), ray, hit);
+    for (const Block& block : blocks)
+        for (int i = 0; i < Block::width; ++i)
+            if (lane_on(block.valid_mask, i)) found |= test(block.lane(i), ray, hit);
     return found;
 }
 
-template <int W>
-bool occluded_ray_blocks(const Ray& ray, std::span<const TriangleBlock<W>> blocks) {
-    for (const TriangleBlock<W>& block : blocks)
-        for (int i = 0; i < W; ++i) {
+template <class Block>
+bool occluded_ray_blocks(const Ray& ray, std::span<const Block> blocks) {
+    for (const Block& block : blocks)
+        for (int i = 0; i < Block::width; ++i) {
             Hit unbounded;
-            if (lane_on(block.valid_mask, i) && intersect(block.lane(i), ray, unbounded))
-                return true;
+            if (lane_on(block.valid_mask, i) && test(block.lane(i), ray, unbounded)) return true;
         }
     return false;
 }
 
-template <int W>
+template <int W, class Block>
 std::uint32_t intersect_packet_blocks(kdpack::RayPacket<W>& rays, kdpack::HitPacket<W>& hits,
-                                      std::uint32_t active,
-                                      std::span<const TriangleBlock<W>> blocks) {
+                                      std::uint32_t active, std::span<const Block> blocks) {
     std::uint32_t updated = 0;
     for (int i = 0; i < W; ++i) {
         if (!lane_on(active, i)) continue;
         Hit hit = hit_at(rays, hits, i);
-        if (!intersect_ray_blocks<W>(ray_at(rays, i), hit, blocks)) continue;
+        if (!intersect_ray_blocks<Block>(ray_at(rays, i), hit, blocks)) continue;
         set_hit(rays, hits, i, hit);
         updated |= 1u << i;
     }
     return updated;
 }
 
-template <int W>
+template <int W, class Block>
 std::uint32_t occluded_packet_blocks(const kdpack::RayPacket<W>& rays, std::uint32_t active,
-                                     std::span<const TriangleBlock<W>> blocks) {
+                                     std::span<const Block> blocks) {
     std::uint32_t occluded = 0;
     for (int i = 0; i < W; ++i)
-        if (lane_on(active, i) && occluded_ray_blocks<W>(ray_at(rays, i), blocks))
+        if (lane_on(active, i) && occluded_ray_blocks<Block>(ray_at(rays, i), blocks))
             occluded |= 1u << i;
     return occluded;
 }
@@ -122,23 +130,31 @@ std::uint32_t intersect_packet_sphere(const kdpack::RayPacket<W>& rays, std::uin
 } // namespace
 
 template <int W>
-const Kernels<W>& table() {
-    static constexpr Kernels<W> kTable = {
+const KernelTable<W>& scalar_kernel_table() {
+    using Block = TriangleBlock<W>;
+    using Tight = WatertightBlock<W>;
+    static constexpr KernelTable<W> kTable = {
         Isa::scalar,
-        &intersect_packet_triangles<W>,
-        &occluded_packet_triangles<W>,
-        &intersect_ray_blocks<W>,
-        &occluded_ray_blocks<W>,
-        &intersect_packet_blocks<W>,
-        &occluded_packet_blocks<W>,
+        &intersect_packet_triangles<W, PrecomputedTriangle>,
+        &occluded_packet_triangles<W, PrecomputedTriangle>,
+        &intersect_ray_blocks<Block>,
+        &occluded_ray_blocks<Block>,
+        &intersect_packet_blocks<W, Block>,
+        &occluded_packet_blocks<W, Block>,
+        &intersect_packet_triangles<W, WatertightTriangle>,
+        &occluded_packet_triangles<W, WatertightTriangle>,
+        &intersect_ray_blocks<Tight>,
+        &occluded_ray_blocks<Tight>,
+        &intersect_packet_blocks<W, Tight>,
+        &occluded_packet_blocks<W, Tight>,
         &intersect_packet_box<W>,
         &intersect_packet_sphere<W>,
     };
     return kTable;
 }
 
-template const Kernels<4>& table<4>();
-template const Kernels<8>& table<8>();
-template const Kernels<16>& table<16>();
+template const KernelTable<4>& scalar_kernel_table<4>();
+template const KernelTable<8>& scalar_kernel_table<8>();
+template const KernelTable<16>& scalar_kernel_table<16>();
 
-} // namespace kdpack::simd::scalar
+} // namespace kdpack::simd

@@ -19,9 +19,9 @@
 #include <cfloat>
 #include <cstdint>
 
-#include "kdpack/simd/packet.hpp"
-#include "kdpack/simd/shims.hpp"
 #include "kdpack/triangle_accel.hpp"
+#include "simd/packet.hpp"
+#include "simd/shims.hpp"
 
 namespace kdpack::simd {
 
@@ -134,7 +134,7 @@ template <bool AnyHit, class Arch, int M>
 intersect_block(const RayPacket<Arch>& rays, Mask<Arch> lanes, const TriangleBlock<M>& block,
                 HitPacket<Arch>& hits) {
     const ProjectedRays<Arch> projected = project(rays, block.k);
-    Mask<Arch> found(false);
+    Mask<Arch> found = no_lanes<Arch>();
     for (std::uint32_t bits = block.valid_mask; bits != 0; bits &= bits - 1) {
         const int i = __builtin_ctz(bits);
         const TriangleCandidates<Arch> c =

@@ -17,10 +17,10 @@
 #include <cfloat>
 #include <cstdint>
 
-#include "kdpack/simd/packet.hpp"
-#include "kdpack/simd/shims.hpp"
-#include "kdpack/simd/triangle_kernels.hpp"
 #include "kdpack/triangle_watertight.hpp"
+#include "simd/packet.hpp"
+#include "simd/shims.hpp"
+#include "simd/triangle_kernels.hpp"
 
 namespace kdpack::simd {
 
@@ -207,7 +207,7 @@ template <bool AnyHit, class Arch>
 [[gnu::always_inline]] inline Mask<Arch>
 intersect_watertight_triangle(const WatertightPacket<Arch>& rays, const Mask<Arch>& lanes,
                               const WatertightTriangle& tri, HitPacket<Arch>& hits) {
-    if (!is_finite(tri.a) || !is_finite(tri.b) || !is_finite(tri.c)) return Mask<Arch>(false);
+    if (!is_finite(tri.a) || !is_finite(tri.b) || !is_finite(tri.c)) return no_lanes<Arch>();
     const TriangleCandidates<Arch> c =
         test_sheared(shear(rays, tri), rays.tmin, rays.tmax, hits.t, lanes);
     if constexpr (!AnyHit) {
@@ -223,7 +223,7 @@ template <bool AnyHit, class Arch, int M>
 [[gnu::always_inline]] inline Mask<Arch>
 intersect_watertight_block(const WatertightPacket<Arch>& rays, Mask<Arch> lanes,
                            const WatertightBlock<M>& block, HitPacket<Arch>& hits) {
-    Mask<Arch> found(false);
+    Mask<Arch> found = no_lanes<Arch>();
     for (std::uint32_t bits = block.valid_mask; bits != 0; bits &= bits - 1) {
         const int i = __builtin_ctz(bits);
         const TriangleCandidates<Arch> c =

@@ -7,7 +7,7 @@
 // only, the far child only, or both (far pushed on a fixed-size stack of {node, tnear[W],
 // tfar[W]}), depending on which of its active lanes need which side. Because the signs are
 // shared, "near" is the same child for every lane. Leaves are intersected with the SIMD
-// packet x block kernel (kdpack/simd/triangle_kernels.hpp).
+// packet x block kernel (simd/triangle_kernels.hpp).
 //
 // Early termination. A lane is finished once its hit is no farther than the start of every
 // cell still on the stack for it: every point before that has been searched. Each stack entry
@@ -36,7 +36,8 @@
 // KdTree::watertight_blocks(): the Block type parameter, chosen once per register packet
 // (traverse_kd_tree).
 //
-// Include only from a translation unit compiled with the arch's flags (accel/src/isa/).
+// Include only from a translation unit compiled with the arch's flags (the per-ISA TUs generated
+// from traversal_isa.cpp.in).
 #pragma once
 
 #include <bit>
@@ -45,16 +46,16 @@
 #include <span>
 #include <type_traits>
 
+#include "kd_node.hpp"
+#include "kd_tree.hpp"
 #include "kdpack/kd_build.hpp"
-#include "kdpack/kd_node.hpp"
-#include "kdpack/kd_tree.hpp"
 #include "kdpack/packet.hpp"
-#include "kdpack/scene.hpp"
-#include "kdpack/simd/packet.hpp"
-#include "kdpack/simd/shims.hpp"
-#include "kdpack/simd/slab_kernels.hpp"
-#include "kdpack/simd/triangle_kernels.hpp"
-#include "kdpack/simd/triangle_watertight_kernels.hpp"
+#include "kdpack/query.hpp"
+#include "simd/packet.hpp"
+#include "simd/shims.hpp"
+#include "simd/slab_kernels.hpp"
+#include "simd/triangle_kernels.hpp"
+#include "simd/triangle_watertight_kernels.hpp"
 
 namespace kdpack::simd {
 
@@ -65,12 +66,6 @@ template <class Arch>
     const Ints<Arch> bits = xsimd::bitwise_cast<Ints<Arch>>(x);
     return to_bitmask<Arch>(xsimd::bool_cast(bits < Ints<Arch>(0)));
 }
-
-/// Counters of one traversal, kept in registers and added to PacketTraversalStats at the end.
-struct PacketCounters {
-    std::uint64_t inner_steps = 0, leaves = 0, triangle_tests = 0, lane_triangle_tests = 0,
-                  active_lane_steps = 0;
-};
 
 /// The per-axis terms of a register packet's split band, as a position offset towards the
 /// far side: sign(1/D) * kSplitBand * (max |O| + max |D| * |t|) = constant + per_t * |t|
@@ -139,7 +134,7 @@ template <bool AnyHit, bool Count, int G, class Arch, class Block>
 void traverse_kd_packets(std::span<const KdNode> nodes, std::span<const Block> blocks,
                          const Box3& bounds, float scale, const RayPacket<Arch>* rays,
                          std::uint32_t octant, HitPacket<Arch>* hits, Mask<Arch>* found,
-                         PacketCounters& counters) {
+                         TraversalStats& counters) {
     using F = Floats<Arch>;
     const F inf(kInfinity);
     // The scene box grown by the widest box band of the active lanes (kd_traverse.cpp grows
@@ -164,7 +159,7 @@ void traverse_kd_packets(std::span<const KdNode> nodes, std::span<const Block> b
     SplitTerms<Arch> terms[G];
     bool any_alive = false;
     for (int g = 0; g < G; ++g) {
-        found[g] = Mask<Arch>(false);
+        found[g] = no_lanes<Arch>();
         alive[g] = intersect_box(rays[g], rays[g].active, box, tnear[g], tfar[g]);
         reach[g] = reach_of(tnear[g], tfar[g]);
         active[g] = alive[g];
@@ -209,7 +204,7 @@ void traverse_kd_packets(std::span<const KdNode> nodes, std::span<const Block> b
             // a parallel lane exactly at the band's edge, which the selects below read as
             // "both").
             F near_end[G], far_start[G];
-            Mask<Arch> near_lanes(false), far_lanes(false);
+            Mask<Arch> near_lanes = no_lanes<Arch>(), far_lanes = no_lanes<Arch>();
             for (int g = 0; g < G; ++g) {
                 const F inv = rays[g].inv_dir[axis];
                 const F split_offset = split - rays[g].org[axis];
@@ -279,7 +274,7 @@ void traverse_kd_packets(std::span<const KdNode> nodes, std::span<const Block> b
             if constexpr (AnyHit)
                 if (!any_active) break;
         }
-        Mask<Arch> alive_lanes(false);
+        Mask<Arch> alive_lanes = no_lanes<Arch>();
         for (int g = 0; g < G; ++g) {
             if constexpr (!AnyHit) {
                 // Finished: a hit no farther than every cell still on the stack.
@@ -290,7 +285,7 @@ void traverse_kd_packets(std::span<const KdNode> nodes, std::span<const Block> b
         }
         if (xsimd::none(alive_lanes)) return;
 
-        Mask<Arch> active_lanes(false);
+        Mask<Arch> active_lanes = no_lanes<Arch>();
         do {
             if (top == 0) return;
             --top;
@@ -310,7 +305,7 @@ void traverse_kd_packets(std::span<const KdNode> nodes, std::span<const Block> b
 /// blocks in the watertight mode, the projection blocks otherwise.
 template <bool AnyHit, bool Count, int G, class Arch>
 void traverse_kd_tree(const KdTree& tree, const RayPacket<Arch>* rays, std::uint32_t octant,
-                      HitPacket<Arch>* hits, Mask<Arch>* found, PacketCounters& counters) {
+                      HitPacket<Arch>* hits, Mask<Arch>* found, TraversalStats& counters) {
     if (tree.watertight())
         traverse_kd_packets<AnyHit, Count, G>(tree.nodes(), tree.watertight_blocks(),
                                               tree.clip_bounds(), tree.coordinate_scale(), rays,
@@ -321,14 +316,10 @@ void traverse_kd_tree(const KdTree& tree, const RayPacket<Arch>* rays, std::uint
                                               counters);
 }
 
-/// Adds one traversal's counters to `stats`.
-inline void add_counters(const PacketCounters& counters, PacketTraversalStats& stats) {
-    stats.packets += counters.inner_steps + counters.leaves > 0 ? 1 : 0;
-    stats.inner_steps += counters.inner_steps;
-    stats.leaves += counters.leaves;
-    stats.triangle_tests += counters.triangle_tests;
-    stats.lane_triangle_tests += counters.lane_triangle_tests;
-    stats.active_lane_steps += counters.active_lane_steps;
+/// Adds one traversal's counters to `stats` (a traversal that visited a node is a packet).
+inline void add_counters(TraversalStats counters, TraversalStats& stats) {
+    counters.packets = counters.inner_steps + counters.leaves > 0 ? 1 : 0;
+    stats += counters;
 }
 
 /// The active lanes of a register packet whose direction is not zero (a zero direction is a
@@ -344,11 +335,11 @@ template <class Arch>
 /// hit, `h` updated) or occluded (AnyHit).
 template <bool AnyHit, bool Count, class Arch>
 Mask<Arch> trace_register_packet(const KdTree& tree, RayPacket<Arch>& r, HitPacket<Arch>& h,
-                                 PacketTraversalStats* stats) {
+                                 TraversalStats* stats) {
     const std::uint32_t lanes = to_bitmask(r.active);
     const std::uint32_t negative[3] = {sign_bits<Arch>(r.dir[0]), sign_bits<Arch>(r.dir[1]),
                                        sign_bits<Arch>(r.dir[2])};
-    Mask<Arch> found(false);
+    Mask<Arch> found = no_lanes<Arch>();
     for (std::uint32_t remaining = lanes; remaining != 0;) {
         // The octant of the lowest remaining lane, and every lane that shares it.
         const int lane = std::countr_zero(remaining);
@@ -360,7 +351,7 @@ Mask<Arch> trace_register_packet(const KdTree& tree, RayPacket<Arch>& r, HitPack
         }
         remaining &= ~group;
         r.active = from_bitmask<Arch>(group);
-        PacketCounters counters;
+        TraversalStats counters;
         Mask<Arch> group_found;
         traverse_kd_tree<AnyHit, Count, 1>(tree, &r, octant, &h, &group_found, counters);
         found = found | group_found;
@@ -377,7 +368,7 @@ Mask<Arch> trace_register_packet(const KdTree& tree, RayPacket<Arch>& r, HitPack
 template <bool AnyHit, bool Count, class Arch, int W>
 std::uint32_t trace_memory_packet(const KdTree& tree, kdpack::RayPacket<W>& rays,
                                   kdpack::HitPacket<W>* hits, std::uint32_t valid,
-                                  PacketTraversalStats* stats) {
+                                  TraversalStats* stats) {
     constexpr int N = kWidthOf<Arch>;
     static_assert(W % N == 0, "the memory packet is a whole number of register packets");
     if (tree.blocks().empty()) return 0;
@@ -408,7 +399,7 @@ std::uint32_t trace_memory_packet(const KdTree& tree, kdpack::RayPacket<W>& rays
 template <bool AnyHit, bool Count, class Arch, int W>
 void trace_memory_group(const KdTree& tree, kdpack::RayPacket<W>* rays, kdpack::HitPacket<W>* hits,
                         const std::uint32_t* valid, int count, std::uint32_t* result,
-                        PacketTraversalStats* stats) {
+                        TraversalStats* stats) {
     constexpr int N = kWidthOf<Arch>;
     constexpr int R = W / N;
     constexpr int G = kGroupRays / N;
@@ -449,17 +440,17 @@ void trace_memory_group(const KdTree& tree, kdpack::RayPacket<W>* rays, kdpack::
         // The unused register packets of a short group copy a used one, with no active lane.
         for (int i = used; i < G; ++i) {
             r[i] = r[0];
-            r[i].active = Mask<Arch>(false);
+            r[i].active = no_lanes<Arch>();
             h[i] = h[0];
         }
-        PacketCounters counters;
+        TraversalStats counters;
         traverse_kd_tree<AnyHit, Count, G>(tree, r, octant, h, found, counters);
         if constexpr (Count) add_counters(counters, *stats);
     } else {
         for (int i = 0; i < used; ++i)
             found[i] = xsimd::any(r[i].active)
                            ? trace_register_packet<AnyHit, Count>(tree, r[i], h[i], stats)
-                           : Mask<Arch>(false);
+                           : no_lanes<Arch>();
     }
     for (int i = 0; i < used; ++i) {
         const int m = i / R, first = (i % R) * N;

@@ -9,8 +9,8 @@
 #include <cfloat>
 
 #include "kdpack/box.hpp"
-#include "kdpack/simd/packet.hpp"
-#include "kdpack/simd/shims.hpp"
+#include "simd/packet.hpp"
+#include "simd/shims.hpp"
 
 namespace kdpack::simd {
 
@@ -24,7 +24,7 @@ template <class Arch>
     const F inf(kInfinity), minus_inf(-kInfinity);
     enter = inf;
     exit = minus_inf;
-    if (box.empty()) return Mask<Arch>(false);
+    if (box.empty()) return no_lanes<Arch>();
     // Scalar preconditions: finite origin, and inv_dir neither NaN nor 0 (D finite).
     for (int a = 0; a < 3; ++a)
         narrow(lanes, (xsimd::abs(rays.org[a]) <= F(FLT_MAX)) &

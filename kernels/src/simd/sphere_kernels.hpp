@@ -6,9 +6,9 @@
 
 #include <cfloat>
 
-#include "kdpack/simd/packet.hpp"
-#include "kdpack/simd/shims.hpp"
 #include "kdpack/sphere.hpp"
+#include "simd/packet.hpp"
+#include "simd/shims.hpp"
 
 namespace kdpack::simd {
 
@@ -24,7 +24,7 @@ template <class Arch>
     enter = inf;
     exit = minus_inf;
     if (!is_finite(sphere.center) || !is_finite(sphere.radius) || !(sphere.radius > 0.0f))
-        return Mask<Arch>(false);
+        return no_lanes<Arch>();
     for (int a = 0; a < 3; ++a)
         narrow(lanes,
                (xsimd::abs(rays.org[a]) <= max_finite) & (xsimd::abs(rays.dir[a]) <= max_finite));

@@ -12,25 +12,17 @@
 #include <limits>
 #include <span>
 
+#include "kd_node.hpp"
+#include "kdpack/aligned_vector.hpp"
 #include "kdpack/box.hpp"
 #include "kdpack/kd_build.hpp"
-#include "kdpack/kd_node.hpp"
 #include "kdpack/mesh.hpp"
+#include "kdpack/query.hpp"
 #include "kdpack/ray.hpp"
-#include "kdpack/simd/aligned_vector.hpp"
 #include "kdpack/triangle_accel.hpp"
 #include "kdpack/triangle_watertight.hpp"
 
 namespace kdpack {
-
-/// Per-ray work counters, accumulated by the overloads that take them. They count only when
-/// the library is built with the CMake option KDPACK_STATS=ON (KdTree::kStatsEnabled);
-/// otherwise they stay untouched and the plain overloads are what every build runs.
-struct KdTraversalStats {
-    std::uint64_t inner_steps = 0;    ///< inner nodes visited
-    std::uint64_t leaves = 0;         ///< leaves visited (empty ones included)
-    std::uint64_t triangle_tests = 0; ///< ray-triangle tests of real (non-padding) lanes
-};
 
 /// Half-width of the band around a split plane in which the traversals visit both children,
 /// relative to the magnitude of the coordinates where the ray meets the plane. At a split on
@@ -57,11 +49,6 @@ class KdTree {
     /// A leaf block of the watertight mode: the triangles of the Block of the same index, in
     /// the same lanes, as vertices for the watertight test (triangle_watertight.hpp).
     using WatertightBlock = kdpack::WatertightBlock<kBlockWidth>;
-#ifdef KDPACK_STATS
-    static constexpr bool kStatsEnabled = true;
-#else
-    static constexpr bool kStatsEnabled = false;
-#endif
 
     /// An empty tree: every ray misses.
     KdTree() = default;
@@ -82,54 +69,38 @@ class KdTree {
     bool intersect(Ray& ray, Hit& hit) const;
     /// Whether any triangle is hit within [ray.tmin, ray.tmax] (same bad-ray rules).
     bool occluded(const Ray& ray) const;
-    /// intersect() that also adds its work to `stats` (see KdTraversalStats).
-    bool intersect(Ray& ray, Hit& hit, KdTraversalStats& stats) const;
+    /// intersect() that also adds its work to `stats` (a ray is a packet of one lane).
+    bool intersect(Ray& ray, Hit& hit, TraversalStats& stats) const;
     /// occluded() that also adds its work to `stats`.
-    bool occluded(const Ray& ray, KdTraversalStats& stats) const;
+    bool occluded(const Ray& ray, TraversalStats& stats) const;
 
     /// Statistics of the build that made this tree.
-    const KdBuildReport& report() const {
-        return report_;
-    }
+    const KdBuildReport& report() const { return report_; }
     /// Bounding box of the valid triangles (empty for an empty tree).
-    Box3 bounds() const {
-        return bounds_;
-    }
+    Box3 bounds() const { return bounds_; }
     /// bounds() grown outward by a few ulps of the scene's largest coordinate. Traversals clip
     /// rays to this box: a ray that only touches the exact box at an edge or corner (a hit on
     /// the scene's outermost vertex) gets an entry a rounding ulp past its exit against the
     /// exact box and would be lost.
-    Box3 clip_bounds() const {
-        return clip_bounds_;
-    }
+    Box3 clip_bounds() const { return clip_bounds_; }
     /// The largest coordinate magnitude of clip_bounds() (0 for an empty tree): the traversals
     /// grow the scene box by kSplitBand * (coordinate_scale() + max |O|), the band of its faces.
-    float coordinate_scale() const {
-        return coordinate_scale_;
-    }
+    float coordinate_scale() const { return coordinate_scale_; }
     /// The flattened nodes; node 0 is the root. Empty for a default-constructed tree.
-    std::span<const KdNode> nodes() const {
-        return nodes_;
-    }
+    std::span<const KdNode> nodes() const { return nodes_; }
     /// The leaf blocks, leaf by leaf in node order.
-    std::span<const Block> blocks() const {
-        return blocks_;
-    }
+    std::span<const Block> blocks() const { return blocks_; }
     /// Whether queries use the watertight test (built with watertight = true).
-    bool watertight() const {
-        return watertight_;
-    }
+    bool watertight() const { return watertight_; }
     /// The watertight mode's leaf blocks (index for index the triangles of blocks()); empty
     /// unless watertight().
-    std::span<const WatertightBlock> watertight_blocks() const {
-        return watertight_blocks_;
-    }
+    std::span<const WatertightBlock> watertight_blocks() const { return watertight_blocks_; }
 
   private:
     template <bool AnyHit, bool Count, bool Watertight>
-    bool traverse(const Ray& ray, Hit& hit, KdTraversalStats* stats) const;
+    bool traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const;
     template <bool AnyHit, bool Count>
-    bool traverse(const Ray& ray, Hit& hit, KdTraversalStats* stats) const {
+    bool traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const {
         return watertight_ ? traverse<AnyHit, Count, true>(ray, hit, stats)
                            : traverse<AnyHit, Count, false>(ray, hit, stats);
     }

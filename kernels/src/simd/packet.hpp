@@ -10,7 +10,7 @@
 
 #include "kdpack/packet.hpp"
 #include "kdpack/ray.hpp"
-#include "kdpack/simd/shims.hpp"
+#include "simd/shims.hpp"
 
 namespace kdpack::simd {
 

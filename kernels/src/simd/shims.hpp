@@ -10,6 +10,7 @@
 //     operand when the lanes are unordered (NaN); these keep std::min/std::max's rule
 //     (return the first argument unless the second is strictly smaller/larger), so packet
 //     kernels reproduce scalar code that uses std::min/std::max bit for bit.
+//   - no_lanes(): batch_bool(false) on AVX-512 goes through an out-of-line constructor.
 //   - select_bits(m, a, b): an int32 select blended as float bits. xsimd 8.1's integer select
 //     for avx512bw calls _mm512_mask_blend_epi8/16, which GCC 12 defines as casting macros
 //     when not optimizing, so it does not compile in Debug builds.
@@ -74,6 +75,19 @@ inline Mask<Arch> from_bitmask(std::uint32_t bits) {
         const Ints<Arch> set = Ints<Arch>(static_cast<std::int32_t>(bits)) & lane_bit;
         return xsimd::bool_cast(set != Ints<Arch>(0));
     }
+}
+
+/// A mask with no lane set. xsimd 8.1 builds batch_bool<float, avx512>(false) through a
+/// variadic make_register that GCC 12 leaves out of line in the packet traversal (a call in
+/// its inner loop, found by the vectorization guard); a zero kmask needs no call.
+template <class Arch>
+inline Mask<Arch> no_lanes() {
+#if XSIMD_WITH_AVX512F
+    if constexpr (std::is_base_of_v<xsimd::avx512f, Arch>)
+        return Mask<Arch>(static_cast<__mmask16>(0));
+    else
+#endif
+        return Mask<Arch>(false);
 }
 
 /// The bitmask of the first `count` lanes of a width-W packet (count in 0..W).
