@@ -11,3 +11,4 @@ kdpack_add_test(scene_test SOURCES scene_test.cpp LIBS kdpack::accel LABELS "acc
 kdpack_add_test(stream_test SOURCES stream_test.cpp LIBS kdpack::accel LABELS "accel")
 kdpack_add_test(group_test SOURCES group_test.cpp LIBS kdpack::accel kdpack::support
                 LABELS "accel")
+kdpack_add_test(stats_test SOURCES stats_test.cpp LIBS kdpack::accel LABELS "accel")
