@@ -12,3 +12,8 @@ kdpack_add_test(watertight_scene_test SOURCES watertight_scene_test.cpp LIBS kdp
                 LABELS "reliability" TIMEOUT 300)
 kdpack_add_test(memory_limit_test SOURCES memory_limit_test.cpp LIBS kdpack::kdpack kdpack::support
                 LABELS "reliability;fast")
+kdpack_add_test(floor_test SOURCES floor_test.cpp LIBS kdpack::kdpack TBB::tbb
+                LABELS "reliability" TIMEOUT 300)
+target_include_directories(floor_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/accel)
+kdpack_add_test(misaligned_packet_test SOURCES misaligned_packet_test.cpp LIBS kdpack::kdpack
+                LABELS "reliability;fast")
