@@ -169,9 +169,12 @@ class Builder {
     Split find_split(const NodeTask& task) const {
         Split best;
         const std::size_t n = task.tris.size();
-        const float area = task.voxel.surface_area();
-        if (n == 0 || task.depth >= depth_limit_ || !(area > 0.0f)) return best;
-        const float inv_area = 1.0f / area;
+        // Areas in double: a finite voxel's extents reach 2 FLT_MAX, and their products
+        // overflow float from about 1e19 on (the whole tree was one leaf then). The ratios
+        // that reach the cost are at most 1, so the cost stays in float.
+        const double area = task.voxel.surface_area();
+        if (n == 0 || task.depth >= depth_limit_ || !(area > 0.0)) return best;
+        const double inv_area = 1.0 / area;
         // The reference budget: splits whose children hold more triangles than this in all
         // are not candidates. A split that duplicates nothing always is, also when rounding
         // has put the node's duplication an ulp above the budget. An integer, so that the
@@ -181,12 +184,13 @@ class Builder {
             (static_cast<double>(options_.max_references_per_triangle) / task.duplication);
         const std::size_t max_children =
             budget >= 0x1p63 ? SIZE_MAX : std::max(n, static_cast<std::size_t>(budget));
-        const Vec3 extent = task.voxel.diagonal();
         for (int k = 0; k < 3; ++k) {
             const float lo = task.voxel.lo[k], hi = task.voxel.hi[k];
             if (!(lo < hi)) continue;
-            const float eu = extent[(k + 1) % 3], ev = extent[(k + 2) % 3];
-            const float cap = eu * ev, side = eu + ev;
+            const int u = (k + 1) % 3, v = (k + 2) % 3;
+            const double eu = double{task.voxel.hi[u]} - task.voxel.lo[u];
+            const double ev = double{task.voxel.hi[v]} - task.voxel.lo[v];
+            const double cap = eu * ev, side = eu + ev;
             const std::vector<Event>& events = task.events[k];
             std::size_t left = 0, right = n;
             for (std::size_t i = 0; i < events.size();) {
@@ -200,8 +204,10 @@ class Builder {
                 // Planes on the voxel boundary would cut off an empty child of zero volume,
                 // which the empty bonus would make attractive forever.
                 if (lo < p && p < hi && left + planars + right <= max_children) {
-                    const float p_below = 2.0f * (cap + (p - lo) * side) * inv_area;
-                    const float p_above = 2.0f * (cap + (hi - p) * side) * inv_area;
+                    const auto p_below =
+                        static_cast<float>(2.0 * (cap + (double{p} - lo) * side) * inv_area);
+                    const auto p_above =
+                        static_cast<float>(2.0 * (cap + (double{hi} - p) * side) * inv_area);
                     const float cost_left = cost(p_below, p_above, left + planars, right);
                     const float cost_right = cost(p_below, p_above, left, right + planars);
                     const bool planar_left = cost_left <= cost_right;

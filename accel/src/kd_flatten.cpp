@@ -15,7 +15,7 @@ template <int M>
 class Flattener {
   public:
     Flattener(const KdBuildTree& tree, std::span<const PrecomputedTriangle> tris,
-              const KdBuildOptions& options, float root_area, AlignedVector<KdNode>& nodes,
+              const KdBuildOptions& options, double root_area, AlignedVector<KdNode>& nodes,
               TriangleBlockVector<M>& blocks, KdBuildReport& report)
         : tree_(tree), tris_(tris), options_(options), root_area_(root_area), nodes_(nodes),
           blocks_(blocks), report_(report) {}
@@ -23,7 +23,7 @@ class Flattener {
     /// Writes the subtree of tree node `src` (with voxel `voxel`) into nodes_[dst].
     void emit(std::uint32_t src, std::size_t dst, const Box3& voxel, int depth) {
         const KdBuildNode& node = tree_.nodes[src];
-        const double area_ratio = root_area_ > 0.0f ? voxel.surface_area() / root_area_ : 0.0;
+        const double area_ratio = root_area_ > 0.0 ? voxel.surface_area() / root_area_ : 0.0;
         if (node.axis == KdBuildNode::kLeaf) {
             leaf_triangles_.clear();
             for (std::uint32_t i = 0; i < node.count; ++i)
@@ -68,7 +68,7 @@ class Flattener {
     const KdBuildTree& tree_;
     std::span<const PrecomputedTriangle> tris_;
     const KdBuildOptions& options_;
-    float root_area_;
+    double root_area_;
     AlignedVector<KdNode>& nodes_;
     TriangleBlockVector<M>& blocks_;
     KdBuildReport& report_;

@@ -15,11 +15,12 @@ struct Box3 {
     constexpr bool empty() const { return !(lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z); }
     constexpr Vec3 diagonal() const { return hi - lo; }
     constexpr Point3 center() const { return lerp(lo, hi, 0.5f); }
-    /// Total surface area; 0 for an empty box.
-    constexpr float surface_area() const {
-        if (empty()) return 0.0f;
-        const Vec3 d = diagonal();
-        return 2.0f * (d.x * d.y + d.y * d.z + d.z * d.x);
+    /// Total surface area; 0 for an empty box. In double: the extents of a finite box reach
+    /// 2 FLT_MAX and their products would overflow float from about 1e19 on.
+    constexpr double surface_area() const {
+        if (empty()) return 0.0;
+        const double dx = double{hi.x} - lo.x, dy = double{hi.y} - lo.y, dz = double{hi.z} - lo.z;
+        return 2.0 * (dx * dy + dy * dz + dz * dx);
     }
     constexpr void extend(Point3 p) {
         lo = min(lo, p);
