@@ -93,18 +93,28 @@ template const PacketTracer<16>& packet_tracer<16>(Isa);
 
 namespace {
 
-/// SceneOptions::strict: a triangle with a NaN/Inf vertex coordinate is an error. Buffer
-/// lengths and index ranges are left to KdTree::build, which reports them.
-void reject_non_finite(const MeshView& mesh) {
+/// SceneOptions::strict: a triangle that cannot be traced because of its coordinates (a
+/// NaN/Inf vertex, or finite coordinates so close to FLT_MAX that its precomputed terms
+/// overflow) is an error. Buffer lengths and index ranges are left to KdTree::build, which
+/// reports them; zero-area triangles are legal (they can never be hit).
+void reject_untraceable(const MeshView& mesh) {
     const std::size_t vertices = mesh.vertex_count();
+    const auto fail = [](std::size_t tri, const std::string& why) {
+        throw Error(ErrorCode::invalid_mesh,
+                    "triangle " + std::to_string(tri) + " " + why + " (SceneOptions::strict)");
+    };
     for (std::size_t tri = 0; tri < mesh.triangle_count(); ++tri) {
+        bool in_range = true;
         for (int c = 0; c < 3; ++c) {
             const std::uint32_t v = mesh.indices[3 * tri + c];
+            in_range = in_range && v < vertices;
             if (v >= vertices || is_finite(mesh.vertex(v))) continue;
-            throw Error(ErrorCode::invalid_mesh, "triangle " + std::to_string(tri) +
-                                                     " has a non-finite coordinate at vertex " +
-                                                     std::to_string(v) + " (SceneOptions::strict)");
+            fail(tri, "has a non-finite coordinate at vertex " + std::to_string(v));
         }
+        if (in_range && classify_triangle(mesh.corner(tri, 0), mesh.corner(tri, 1),
+                                          mesh.corner(tri, 2)) == TriangleDefect::out_of_range)
+            fail(tri, "has coordinates so close to FLT_MAX that its plane offset overflows float "
+                      "(kdpack traces coordinates up to about FLT_MAX / 3: scale the scene down)");
     }
 }
 
@@ -153,7 +163,7 @@ Scene::Scene() : state_(detail::empty_state()) {}
 Scene::Scene(const MeshView& mesh, const SceneOptions& options) {
     auto state = std::make_shared<detail::SceneState>();
     state->isa = choose_isa(options);
-    if (options.strict) reject_non_finite(mesh);
+    if (options.strict) reject_untraceable(mesh);
     state->tree = KdTree::build(mesh, options.build, options.watertight);
     state->tracer4 = &detail::packet_tracer<4>(state->isa);
     state->tracer8 = &detail::packet_tracer<8>(state->isa);

@@ -62,16 +62,19 @@ Precomputation precompute(Point3 a, Point3 b, Point3 c, std::uint32_t prim) {
     const double n_u = n[ku] / det, n_v = n[kv] / det;
     t.n_u = static_cast<float>(n_u); // |n_u|, |n_v| <= 1 because k is dominant
     t.n_v = static_cast<float>(n_v);
-    if (!to_float(A[k] + n_u * A[ku] + n_v * A[kv], t.n_d)) return {TriangleDefect::non_finite};
-
     // beta = ((H - A) x e2)_k / det, gamma = (e1 x (H - A))_k / det, expanded to
-    // linear functions of the projected hit point H.
+    // linear functions of the projected hit point H. The slopes overflow only for a sliver
+    // too thin for float (zero area in effect); the offsets, sums of coordinates times
+    // slopes, overflow when the coordinates come within a few times FLT_MAX.
     const double b_nu = e2[kv] / det, b_nv = -e2[ku] / det;
     const double c_nu = -e1[kv] / det, c_nv = e1[ku] / det;
-    const bool finite = to_float(b_nu, t.b_nu) && to_float(b_nv, t.b_nv) &&
-                        to_float(-(b_nu * A[ku] + b_nv * A[kv]), t.b_d) && to_float(c_nu, t.c_nu) &&
-                        to_float(c_nv, t.c_nv) && to_float(-(c_nu * A[ku] + c_nv * A[kv]), t.c_d);
-    if (!finite) return {TriangleDefect::zero_area};
+    const bool slopes = to_float(b_nu, t.b_nu) && to_float(b_nv, t.b_nv) &&
+                        to_float(c_nu, t.c_nu) && to_float(c_nv, t.c_nv);
+    if (!slopes) return {TriangleDefect::zero_area};
+    const bool offsets = to_float(A[k] + n_u * A[ku] + n_v * A[kv], t.n_d) &&
+                         to_float(-(b_nu * A[ku] + b_nv * A[kv]), t.b_d) &&
+                         to_float(-(c_nu * A[ku] + c_nv * A[kv]), t.c_d);
+    if (!offsets) return {TriangleDefect::out_of_range};
     return p;
 }
 
@@ -141,6 +144,9 @@ std::vector<PrecomputedTriangle> precompute_mesh(const MeshView& mesh, Precomput
             break;
         case TriangleDefect::non_finite:
             ++counts.non_finite;
+            break;
+        case TriangleDefect::out_of_range:
+            ++counts.out_of_range;
             break;
         }
     }

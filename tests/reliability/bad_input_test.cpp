@@ -234,6 +234,55 @@ TEST(BadMesh, CoordinatesNear1e30HitWithFiniteResults) {
     expect_all_hit(scene, {Ray::half_line({0.5f, 0.25f, 0}, {0, 0, 1})}, 1e30f, 1e24f, "far");
 }
 
+// Finite coordinates so close to FLT_MAX that the precomputed plane offset overflows float:
+// counted on their own (not as non-finite), an error that says why in strict mode; the rest
+// of the scene is traced.
+TEST(BadMesh, CoordinatesNearFltMaxAreCountedOrAnErrorInStrictMode) {
+    Soup s = square();
+    s.add({3e38f, 3e38f, 3e38f}, {3.3e38f, 2.7e38f, 3e38f}, {3e38f, 3.3e38f, 2.7e38f});
+    for (Isa isa : every_isa()) {
+        const Scene scene = scene_for(s.view(), isa);
+        EXPECT_EQ(scene.report().triangles.out_of_range, 1u);
+        EXPECT_EQ(scene.report().triangles.non_finite, 0u);
+        EXPECT_EQ(scene.report().triangles.kept, 2u);
+        expect_all_hit(scene, rays_onto_square(1.0f), 1.0f, 1e-6f, "beside FLT_MAX");
+    }
+    SceneOptions strict;
+    strict.strict = true;
+    try {
+        const Scene scene(s.view(), strict);
+        ADD_FAILURE() << "strict mode accepted a triangle whose terms overflow float";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.code(), ErrorCode::invalid_mesh);
+        EXPECT_NE(std::string(e.what()).find("triangle 2"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("FLT_MAX"), std::string::npos) << e.what();
+    }
+}
+
+// A scene box wider than about 1e19 overflowed the float surface area: the SAH cost was NaN
+// and the tree one leaf, so every ray tested every triangle. Small triangles spread over
+// +-1e36 must give a real tree with a finite cost, and be hit.
+TEST(BadMesh, ScenesWiderThan1e19BuildARealTree) {
+    for (float spread : {1e20f, 1e36f}) {
+        Soup s;
+        std::vector<Ray> rays;
+        for (int i = 0; i < 64; ++i) {
+            const float x = spread * (static_cast<float>(i % 8) - 3.5f) / 4.0f;
+            const float y = spread * (static_cast<float>(i / 8) - 3.5f) / 4.0f;
+            const float size = spread * 1e-3f;
+            s.add({x, y, 0}, {x + size, y, 0}, {x, y + size, 0});
+            rays.push_back(Ray::half_line({x + 0.25f * size, y + 0.25f * size, 1.0f}, {0, 0, -1}));
+        }
+        const Scene scene(s.view());
+        const KdBuildReport& r = scene.report();
+        EXPECT_GT(r.nodes, 32u) << spread;
+        EXPECT_TRUE(std::isfinite(r.sah_cost)) << spread;
+        EXPECT_LT(r.sah_cost, 64.0 * 20.0) << spread << ": no cheaper than one leaf of all";
+        for (Isa isa : every_isa())
+            expect_all_hit(scene_for(s.view(), isa), rays, 1.0f, 1e-6f, "wide scene");
+    }
+}
+
 // --- rays ---------------------------------------------------------------------------------
 
 std::vector<Ray> bad_rays() {

@@ -221,7 +221,7 @@ TEST(TriangleAccel, ClassifiesDegenerateTriangles) {
     // Plane x + y + z = 9e38: every vertex is finite but n_d overflows float.
     EXPECT_EQ(classify_triangle({3e38f, 3e38f, 3e38f}, {3.3e38f, 2.7e38f, 3e38f},
                                 {3e38f, 3.3e38f, 2.7e38f}),
-              TriangleDefect::non_finite);
+              TriangleDefect::out_of_range);
     EXPECT_FALSE(precompute_triangle(o, x, {2, 0, 0}, 0).has_value());
     // Huge and tiny, but representable, triangles are kept.
     EXPECT_EQ(classify_triangle({1e30f, 0, 0}, {0, 1e30f, 0}, {0, 0, 1e30f}), TriangleDefect::none);
@@ -243,18 +243,22 @@ TEST(TriangleAccel, HugeAndTinyTrianglesAreHit) {
 }
 
 TEST(TriangleAccel, MeshPrecomputeReportsAndExcludesDefects) {
-    const std::vector<float> positions = {0, 0, 0, 1, 0, 0, 0, 1, 0, 2, 0, 0, kNaN, 0, 0};
+    const std::vector<float> positions = {
+        0,    0, 0, 1,     0,     0,     0,       1,       0,     2,     0,       0,
+        kNaN, 0, 0, 3e38f, 3e38f, 3e38f, 3.3e38f, 2.7e38f, 3e38f, 3e38f, 3.3e38f, 2.7e38f};
     const std::vector<std::uint32_t> indices = {0, 1, 2,  // ok
                                                 0, 1, 3,  // collinear
                                                 0, 4, 2,  // NaN vertex
                                                 2, 1, 0,  // ok (other winding)
-                                                1, 1, 1}; // point
+                                                1, 1, 1,  // point
+                                                5, 6, 7}; // plane offset overflows float
     PrecomputeReport report;
     const std::vector<PrecomputedTriangle> tris = precompute_mesh({positions, indices}, &report);
-    EXPECT_EQ(report.input, 5u);
+    EXPECT_EQ(report.input, 6u);
     EXPECT_EQ(report.kept, 2u);
     EXPECT_EQ(report.zero_area, 2u);
     EXPECT_EQ(report.non_finite, 1u);
+    EXPECT_EQ(report.out_of_range, 1u);
     ASSERT_EQ(tris.size(), 2u);
     EXPECT_EQ(tris[0].prim, 0u);
     EXPECT_EQ(tris[1].prim, 3u);

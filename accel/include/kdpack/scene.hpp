@@ -35,8 +35,10 @@ struct SceneOptions {
     /// machine cannot run makes the constructor throw kdpack::Error (unsupported_isa).
     std::optional<Isa> isa;
     /// false: triangles with a NaN/Inf vertex coordinate are skipped and counted in
-    /// report().triangles.non_finite. true: such a triangle is an error (invalid_mesh).
-    /// Zero-area triangles can never be hit and are always skipped and counted (zero_area).
+    /// report().triangles.non_finite, and triangles with coordinates within a few times of
+    /// FLT_MAX (whose precomputed terms overflow float) in report().triangles.out_of_range.
+    /// true: either is an error (invalid_mesh) that names the triangle. Zero-area triangles
+    /// can never be hit and are always skipped and counted (zero_area).
     bool strict = false;
     /// false: the fast projection test with precomputed terms (Wald 2004), which may let a ray
     /// through a shared edge or vertex of a closed mesh escape (docs/robustness.md). true: the

@@ -56,9 +56,11 @@ enum class TriangleDefect {
     /// The normal is zero in double precision (collinear or coincident vertices), or the
     /// area is so small that the edge terms (which divide by it) overflow float.
     zero_area,
-    /// A vertex coordinate is NaN or infinite, or the plane offset n_d overflows float
-    /// (coordinates near FLT_MAX).
+    /// A vertex coordinate is NaN or infinite.
     non_finite,
+    /// The vertices are finite, but the plane or edge offsets (n_d, b_d, c_d: sums of
+    /// coordinates) overflow float: coordinates within a factor of about 3 of FLT_MAX.
+    out_of_range,
 };
 
 /// The defect of triangle (a, b, c), or TriangleDefect::none.
@@ -69,9 +71,9 @@ std::optional<PrecomputedTriangle> precompute_triangle(Point3 a, Point3 b, Point
                                                        std::uint32_t prim);
 
 /// What precomputing a mesh did: triangles in, triangles kept, and the rejected ones by
-/// defect (input == kept + zero_area + non_finite).
+/// defect (input == kept + zero_area + non_finite + out_of_range).
 struct PrecomputeReport {
-    std::size_t input = 0, kept = 0, zero_area = 0, non_finite = 0;
+    std::size_t input = 0, kept = 0, zero_area = 0, non_finite = 0, out_of_range = 0;
 };
 
 /// The terms of every non-defective triangle of `mesh` in primitive order (prim = index of
