@@ -33,11 +33,13 @@ clean:
 # AddressSanitizer + UndefinedBehaviorSanitizer build (its own directory, no benchmarks or
 # examples) running every test except the ones that cannot mean anything under the
 # sanitizers: the objdump code checks (instrumentation adds calls to every loop), the gates test
-# (ASan makes it exceed its timeout; the watertight scene test covers its kernels) and the
-# package consumer (a second, uninstrumented build). docs/robustness.md has the timing.
+# (ASan makes it exceed its timeout; the watertight scene test covers its kernels), the
+# package consumer (a second, uninstrumented build) and the misaligned-packet test (its
+# packets are misaligned on purpose, which UBSan's alignment check reports on every access).
+# docs/robustness.md has the timing.
 ASAN_BUILD ?= build-asan
 SANITIZE_FLAGS = -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
-SANITIZE_EXCLUDE ?= ^(vectorization_code_.*|package_consumer|watertight_gates_test)$$
+SANITIZE_EXCLUDE ?= ^(vectorization_.*|package_consumer|watertight_gates_test|misaligned_packet_test)$$
 
 sanitize: deps
 	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo \

@@ -47,32 +47,35 @@ struct HitPacket {
     }
 };
 
+// Memory packets are read and written with unaligned moves: a packet at any address works
+// (a RayPacket<8> from malloc is 16-byte aligned, not 32), and on aligned data an unaligned
+// move costs the same as an aligned one on every CPU that runs these ISAs (docs/api.md,
+// "Packets").
 namespace detail {
 
 template <class Arch>
 inline Floats<Arch> load_lanes(const float* row, int first) {
-    return Floats<Arch>::load_aligned(row + first);
+    return Floats<Arch>::load_unaligned(row + first);
 }
 template <class Arch>
 inline Ints<Arch> load_lanes(const std::uint32_t* row, int first) {
     // int32 and uint32 may alias each other; the bits are kept.
-    return Ints<Arch>::load_aligned(reinterpret_cast<const std::int32_t*>(row) + first);
+    return Ints<Arch>::load_unaligned(reinterpret_cast<const std::int32_t*>(row) + first);
 }
 template <class Arch>
 inline void store_lanes(float* row, int first, const Mask<Arch>& lanes, const Floats<Arch>& x) {
-    xsimd::select(lanes, x, load_lanes<Arch>(row, first)).store_aligned(row + first);
+    xsimd::select(lanes, x, load_lanes<Arch>(row, first)).store_unaligned(row + first);
 }
 template <class Arch>
 inline void store_lanes(std::uint32_t* row, int first, const Mask<Arch>& lanes,
                         const Ints<Arch>& x) {
     select_bits(lanes, x, load_lanes<Arch>(row, first))
-        .store_aligned(reinterpret_cast<std::int32_t*>(row) + first);
+        .store_unaligned(reinterpret_cast<std::int32_t*>(row) + first);
 }
 
 } // namespace detail
 
-/// Lanes [first, first + width) of a memory packet (first a multiple of the arch width, so
-/// the loads are aligned). Bit `first + i` of `active_lanes` activates register lane i.
+/// Lanes [first, first + width) of a memory packet (first a multiple of the arch width). Bit `first + i` of `active_lanes` activates register lane i.
 template <class Arch, int W>
 inline RayPacket<Arch> load_rays(const kdpack::RayPacket<W>& rays, std::uint32_t active_lanes,
                                  int first = 0) {
@@ -127,8 +130,8 @@ inline void store_hits(const HitPacket<Arch>& h, const Mask<Arch>& lanes,
 template <class Arch, int W>
 inline void store_intervals(const Floats<Arch>& enter, const Floats<Arch>& exit,
                             kdpack::IntervalPacket<W>& out, int first = 0) {
-    enter.store_aligned(out.enter + first);
-    exit.store_aligned(out.exit + first);
+    enter.store_unaligned(out.enter + first);
+    exit.store_unaligned(out.exit + first);
 }
 
 } // namespace kdpack::simd
