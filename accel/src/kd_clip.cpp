@@ -7,19 +7,16 @@
 #include <cmath>
 
 #include "kd_build_tree.hpp"
+#include "vec3d.hpp"
 
 namespace kdpack::detail {
 namespace {
-
-struct PointD {
-    std::array<double, 3> c;
-};
 
 // A triangle clipped by six planes has at most 3 + 6 vertices.
 constexpr int kMaxPolygon = 9;
 
 struct Polygon {
-    std::array<PointD, kMaxPolygon> v;
+    std::array<Vec3d, kMaxPolygon> v;
     int size = 0;
 };
 
@@ -29,20 +26,18 @@ struct Polygon {
 // exactly, so a polygon lying in a coordinate plane stays exactly in it.
 Polygon clip_against(const Polygon& in, int axis, double plane, bool keep_above) {
     Polygon out;
-    const auto inside = [&](const PointD& p) {
-        return keep_above ? p.c[axis] >= plane : p.c[axis] <= plane;
+    const auto inside = [&](const Vec3d& p) {
+        return keep_above ? p[axis] >= plane : p[axis] <= plane;
     };
     for (int i = 0; i < in.size; ++i) {
-        const PointD& cur = in.v[i];
-        const PointD& next = in.v[(i + 1) % in.size];
+        const Vec3d& cur = in.v[i];
+        const Vec3d& next = in.v[(i + 1) % in.size];
         const bool cur_in = inside(cur), next_in = inside(next);
         if (cur_in) out.v[out.size++] = cur;
         if (cur_in != next_in) {
-            const double t = (plane - cur.c[axis]) / (next.c[axis] - cur.c[axis]);
-            PointD p;
-            for (int k = 0; k < 3; ++k)
-                p.c[k] = cur.c[k] + t * (next.c[k] - cur.c[k]);
-            p.c[axis] = plane;
+            const double t = (plane - cur[axis]) / (next[axis] - cur[axis]);
+            Vec3d p = cur + t * (next - cur);
+            p[axis] = plane;
             out.v[out.size++] = p;
         }
     }
@@ -74,7 +69,7 @@ Box3 clip_triangle_to_box(Point3 a, Point3 b, Point3 c, const Box3& voxel) {
 
     Polygon poly;
     for (const Point3& p : {a, b, c})
-        poly.v[poly.size++] = PointD{{p.x, p.y, p.z}};
+        poly.v[poly.size++] = widen(p);
     for (int axis = 0; axis < 3 && poly.size > 0; ++axis) {
         if (tri_box.lo[axis] < voxel.lo[axis])
             poly = clip_against(poly, axis, voxel.lo[axis], /*keep_above=*/true);
@@ -83,11 +78,11 @@ Box3 clip_triangle_to_box(Point3 a, Point3 b, Point3 c, const Box3& voxel) {
     }
     if (poly.size == 0) return {};
 
-    std::array<double, 3> lo = poly.v[0].c, hi = poly.v[0].c;
+    Vec3d lo = poly.v[0], hi = poly.v[0];
     for (int i = 1; i < poly.size; ++i)
         for (int k = 0; k < 3; ++k) {
-            lo[k] = std::min(lo[k], poly.v[i].c[k]);
-            hi[k] = std::max(hi[k], poly.v[i].c[k]);
+            lo[k] = std::min(lo[k], poly.v[i][k]);
+            hi[k] = std::max(hi[k], poly.v[i][k]);
         }
     const Box3 clipped{{round_down(lo[0]), round_down(lo[1]), round_down(lo[2])},
                        {round_up(hi[0]), round_up(hi[1]), round_up(hi[2])}};

@@ -5,23 +5,10 @@
 #include <string>
 
 #include "kdpack/error.hpp"
+#include "vec3d.hpp"
 
 namespace kdpack {
 namespace {
-
-// Double-precision working vector: every product of two floats is exact in double.
-struct Vec3d {
-    double x, y, z;
-};
-Vec3d widen(Point3 p) {
-    return {p.x, p.y, p.z};
-}
-Vec3d widen(Vec3 v) {
-    return {v.x, v.y, v.z};
-}
-double dot(Vec3d a, Vec3d b) {
-    return a.x * b.x + a.y * b.y + a.z * b.z;
-}
 
 double evaluate(const Quadric& q, Vec3d p) {
     return p.x * (double(q.xx) * p.x + double(q.xy) * p.y + double(q.xz) * p.z + q.x) +

@@ -1,30 +1,16 @@
 #include "kdpack/triangle_accel.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cfloat>
 #include <cmath>
 #include <limits>
 #include <string>
 
 #include "kdpack/error.hpp"
+#include "vec3d.hpp"
 
 namespace kdpack {
 namespace {
-
-using Vec3d = std::array<double, 3>;
-
-Vec3d to_double(Point3 p) {
-    return {double{p.x}, double{p.y}, double{p.z}};
-}
-
-Vec3d sub(const Vec3d& a, const Vec3d& b) {
-    return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
-}
-
-Vec3d cross(const Vec3d& a, const Vec3d& b) {
-    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
 
 // Rounds to float and tells whether the result is finite.
 bool to_float(double value, float& out) {
@@ -41,9 +27,9 @@ struct Precomputation {
 // (nearly) exact, and rounded to float once; only the trace-time arithmetic is float.
 Precomputation precompute(Point3 a, Point3 b, Point3 c, std::uint32_t prim) {
     if (!is_finite(a) || !is_finite(b) || !is_finite(c)) return {TriangleDefect::non_finite};
-    const Vec3d A = to_double(a);
-    const Vec3d e1 = sub(to_double(b), A); // B - A
-    const Vec3d e2 = sub(to_double(c), A); // C - A
+    const Vec3d A = widen(a);
+    const Vec3d e1 = widen(b) - A; // B - A
+    const Vec3d e2 = widen(c) - A; // C - A
     const Vec3d n = cross(e1, e2);
 
     // Dominant axis, ties to the lower axis (deterministic, as kdpack::dominant_axis).

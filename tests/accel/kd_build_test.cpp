@@ -13,6 +13,7 @@
 #include "kd_test_support.hpp"
 #include "kd_tree_checks.hpp"
 #include "kdpack/error.hpp"
+#include "vec3d.hpp"
 
 namespace kdpack {
 namespace {
@@ -21,29 +22,19 @@ using test::TestMesh;
 
 // --- exact triangle / box overlap (separating axes, Akenine-Moeller 2001), in double -------
 
-using V3 = std::array<double, 3>;
-
-V3 sub(const V3& a, const V3& b) {
-    return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
-}
-V3 cross3(const V3& a, const V3& b) {
-    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-double dot3(const V3& a, const V3& b) {
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
+using V3 = Vec3d;
 
 /// Whether the triangle and the box [center - half, center + half] share a point.
 bool triangle_overlaps_box(const std::array<V3, 3>& tri, const V3& center, const V3& half) {
     std::array<V3, 3> v;
     for (int i = 0; i < 3; ++i)
-        v[i] = sub(tri[i], center);
+        v[i] = tri[i] - center;
     const auto separated = [&](const V3& axis) {
-        const double len = dot3(axis, axis);
+        const double len = dot(axis, axis);
         if (len < 1e-30) return false; // degenerate axis: no information
         double lo = std::numeric_limits<double>::infinity(), hi = -lo;
         for (const V3& p : v) {
-            const double d = dot3(axis, p);
+            const double d = dot(axis, p);
             lo = std::min(lo, d);
             hi = std::max(hi, d);
         }
@@ -51,15 +42,15 @@ bool triangle_overlaps_box(const std::array<V3, 3>& tri, const V3& center, const
                          half[2] * std::fabs(axis[2]);
         return lo > r || hi < -r;
     };
-    const std::array<V3, 3> edges = {sub(v[1], v[0]), sub(v[2], v[1]), sub(v[0], v[2])};
+    const std::array<V3, 3> edges = {v[1] - v[0], v[2] - v[1], v[0] - v[2]};
     for (int k = 0; k < 3; ++k) {
         V3 unit{0, 0, 0};
         unit[k] = 1;
         if (separated(unit)) return false;
         for (const V3& e : edges)
-            if (separated(cross3(unit, e))) return false;
+            if (separated(cross(unit, e))) return false;
     }
-    return !separated(cross3(edges[0], edges[1]));
+    return !separated(cross(edges[0], edges[1]));
 }
 
 /// The box grown (margin > 0) or shrunk (margin < 0) by |margin| on every side; a side that
@@ -76,8 +67,7 @@ std::pair<V3, V3> center_half(const Box3& box, double margin) {
 std::array<V3, 3> corners(const MeshView& mesh, std::uint32_t prim) {
     std::array<V3, 3> tri;
     for (int c = 0; c < 3; ++c) {
-        const Point3 p = mesh.corner(prim, c);
-        tri[c] = {p.x, p.y, p.z};
+        tri[c] = widen(mesh.corner(prim, c));
     }
     return tri;
 }

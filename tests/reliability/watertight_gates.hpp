@@ -31,6 +31,7 @@
 #include "kdpack/triangle_accel.hpp"
 #include "kdpack/triangle_watertight.hpp"
 #include "scene_queries.hpp"
+#include "vec3d.hpp"
 
 namespace kdpack::test {
 
@@ -53,39 +54,27 @@ struct Escapes {
 
 /// Euclidean distance, in double, from p to the triangle (a, b, c): Ericson, "Real-Time
 /// Collision Detection" (2005), 5.1.5, closest point by Voronoi regions.
-inline double distance_to_triangle(const std::array<double, 3>& p, Point3 pa, Point3 pb,
-                                   Point3 pc) {
-    using D3 = std::array<double, 3>;
-    const auto widen = [](Point3 q) { return D3{q.x, q.y, q.z}; };
-    const auto sub = [](const D3& x, const D3& y) {
-        return D3{x[0] - y[0], x[1] - y[1], x[2] - y[2]};
-    };
-    const auto dot3 = [](const D3& x, const D3& y) {
-        return x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
-    };
-    const auto along = [](const D3& o, const D3& e, double s) {
-        return D3{o[0] + s * e[0], o[1] + s * e[1], o[2] + s * e[2]};
-    };
-    const D3 a = widen(pa), b = widen(pb), c = widen(pc);
-    const D3 ab = sub(b, a), ac = sub(c, a), ap = sub(p, a);
-    const auto dist = [&](const D3& q) { return std::sqrt(dot3(sub(p, q), sub(p, q))); };
-    const double d1 = dot3(ab, ap), d2 = dot3(ac, ap);
+inline double distance_to_triangle(Vec3d p, Point3 pa, Point3 pb, Point3 pc) {
+    const Vec3d a = widen(pa), b = widen(pb), c = widen(pc);
+    const Vec3d ab = b - a, ac = c - a, ap = p - a;
+    const auto dist = [&](Vec3d q) { return std::sqrt(dot(p - q, p - q)); };
+    const double d1 = dot(ab, ap), d2 = dot(ac, ap);
     if (d1 <= 0 && d2 <= 0) return dist(a);
-    const D3 bp = sub(p, b);
-    const double d3 = dot3(ab, bp), d4 = dot3(ac, bp);
+    const Vec3d bp = p - b;
+    const double d3 = dot(ab, bp), d4 = dot(ac, bp);
     if (d3 >= 0 && d4 <= d3) return dist(b);
     const double vc = d1 * d4 - d3 * d2;
-    if (vc <= 0 && d1 >= 0 && d3 <= 0) return dist(along(a, ab, d1 / (d1 - d3)));
-    const D3 cp = sub(p, c);
-    const double d5 = dot3(ab, cp), d6 = dot3(ac, cp);
+    if (vc <= 0 && d1 >= 0 && d3 <= 0) return dist(a + (d1 / (d1 - d3)) * ab);
+    const Vec3d cp = p - c;
+    const double d5 = dot(ab, cp), d6 = dot(ac, cp);
     if (d6 >= 0 && d5 <= d6) return dist(c);
     const double vb = d5 * d2 - d1 * d6;
-    if (vb <= 0 && d2 >= 0 && d6 <= 0) return dist(along(a, ac, d2 / (d2 - d6)));
+    if (vb <= 0 && d2 >= 0 && d6 <= 0) return dist(a + (d2 / (d2 - d6)) * ac);
     const double va = d3 * d6 - d5 * d4;
     if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0)
-        return dist(along(b, sub(c, b), (d4 - d3) / ((d4 - d3) + (d5 - d6))));
+        return dist(b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b));
     const double denom = 1.0 / (va + vb + vc);
-    return dist(along(along(a, ab, vb * denom), ac, vc * denom));
+    return dist(a + (vb * denom) * ab + (vc * denom) * ac);
 }
 
 inline Vec3 random_direction(std::mt19937& rng) {
@@ -151,9 +140,7 @@ inline Escapes count_escapes(const ClosedMesh& mesh, const std::vector<Ray>& ray
             Hit h;
             if (!intersect(t, ray, h)) continue;
             if (h.t < brute.t) brute = h;
-            const std::array<double, 3> at{ray.origin.x + double{h.t} * ray.direction.x,
-                                           ray.origin.y + double{h.t} * ray.direction.y,
-                                           ray.origin.z + double{h.t} * ray.direction.z};
+            const Vec3d at = widen(ray.origin) + double{h.t} * widen(ray.direction);
             on_triangle = on_triangle ||
                           distance_to_triangle(at, view.corner(t.prim, 0), view.corner(t.prim, 1),
                                                view.corner(t.prim, 2)) <= tolerance;
