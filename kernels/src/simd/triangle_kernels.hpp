@@ -152,6 +152,26 @@ intersect_block(const RayPacket<Arch>& rays, Mask<Arch> lanes, const TriangleBlo
     return found;
 }
 
+/// The nearest of the candidate lanes `bits` of one ray's test against W triangles (the lowest
+/// lane on ties, as a scalar loop in storage order), as a Hit with the lane's primitive id
+/// from `prims` (the block's ids of those W lanes).
+template <class Arch>
+[[gnu::always_inline]] inline Hit nearest_candidate(const TriangleCandidates<Arch>& c,
+                                                    std::uint32_t bits,
+                                                    const std::uint32_t* prims) {
+    constexpr int W = kWidthOf<Arch>;
+    alignas(64) float t[W], u[W], v[W];
+    c.t.store_aligned(t);
+    c.u.store_aligned(u);
+    c.v.store_aligned(v);
+    int best = __builtin_ctz(bits);
+    for (bits &= bits - 1; bits != 0; bits &= bits - 1) {
+        const int i = __builtin_ctz(bits);
+        if (t[i] < t[best]) best = i;
+    }
+    return {t[best], u[best], v[best], prims[best]};
+}
+
 /// One ray x block, W triangles at a time. Closest hit: if a real lane is hit in
 /// [ray.tmin, ray.tmax] strictly before hit.t, sets `hit` to the nearest (lowest lane on ties)
 /// and returns true. AnyHit: returns whether any real lane is hit (hit.t still bounds it).
@@ -170,23 +190,11 @@ template <bool AnyHit, class Arch, int M>
         const TriangleCandidates<Arch> c =
             test_triangles(projected, TriangleTerms<Arch>::load(block, first), tmin, tmax, F(hit.t),
                            from_bitmask<Arch>(real));
-        std::uint32_t bits = to_bitmask(c.hit);
+        const std::uint32_t bits = to_bitmask(c.hit);
         if (bits == 0) continue;
-        if constexpr (AnyHit) {
-            return true;
-        } else {
-            alignas(64) float t[W], u[W], v[W];
-            c.t.store_aligned(t);
-            c.u.store_aligned(u);
-            c.v.store_aligned(v);
-            int best = __builtin_ctz(bits);
-            for (bits &= bits - 1; bits != 0; bits &= bits - 1) {
-                const int i = __builtin_ctz(bits);
-                if (t[i] < t[best]) best = i;
-            }
-            hit = {t[best], u[best], v[best], block.prim[first + best]};
-            found = true;
-        }
+        if constexpr (AnyHit) return true;
+        hit = nearest_candidate(c, bits, block.prim + first);
+        found = true;
     }
     return found;
 }

@@ -256,23 +256,11 @@ intersect_watertight_block(const WatertightRay& ray, const WatertightBlock<M>& b
         if (real == 0) continue;
         const TriangleCandidates<Arch> c = test_sheared(shear<Arch>(ray, block, first), tmin, tmax,
                                                         F(hit.t), from_bitmask<Arch>(real));
-        std::uint32_t bits = to_bitmask(c.hit);
+        const std::uint32_t bits = to_bitmask(c.hit);
         if (bits == 0) continue;
-        if constexpr (AnyHit) {
-            return true;
-        } else {
-            alignas(64) float t[W], u[W], v[W];
-            c.t.store_aligned(t);
-            c.u.store_aligned(u);
-            c.v.store_aligned(v);
-            int best = __builtin_ctz(bits);
-            for (bits &= bits - 1; bits != 0; bits &= bits - 1) {
-                const int i = __builtin_ctz(bits);
-                if (t[i] < t[best]) best = i;
-            }
-            hit = {t[best], u[best], v[best], block.prim[first + best]};
-            found = true;
-        }
+        if constexpr (AnyHit) return true;
+        hit = nearest_candidate(c, bits, block.prim + first);
+        found = true;
     }
     return found;
 }
