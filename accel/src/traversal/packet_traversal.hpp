@@ -185,7 +185,6 @@ void traverse_kd_packets(std::span<const KdNode> nodes, std::span<const Block> b
     Entry stack[kKdMaxDepth + 1];
     int top = 0;
 
-    std::uint32_t index = 0;
     const auto count_visit = [&](std::uint64_t& what) {
         if constexpr (Count) {
             ++what;
@@ -193,59 +192,65 @@ void traverse_kd_packets(std::span<const KdNode> nodes, std::span<const Block> b
                 counters.active_lane_steps += std::popcount(to_bitmask(active[g]));
         }
     };
-    for (;;) {
-        const KdNode node = nodes[index];
-        if (!node.is_leaf()) {
-            count_visit(counters.inner_steps);
-            const int axis = node.axis();
-            const F split(node.split());
-            // The lanes of all packets are or-ed first, so that a step takes one branch per
-            // side whatever G is. The band and the ends are those of kd_traverse.cpp (NaN for
-            // a parallel lane exactly at the band's edge, which the selects below read as
-            // "both").
-            F near_end[G], far_start[G];
-            Mask<Arch> near_lanes = no_lanes<Arch>(), far_lanes = no_lanes<Arch>();
-            for (int g = 0; g < G; ++g) {
-                const F inv = rays[g].inv_dir[axis];
-                const F split_offset = split - rays[g].org[axis];
-                const F t_plane = xsimd::abs(split_offset * inv);
-                const F band =
-                    terms[g].constant[axis] +
-                    terms[g].per_t[axis] * xsimd::select(t_plane < reach[g], t_plane, reach[g]);
-                near_end[g] = (split_offset + band) * inv;
-                far_start[g] = (split_offset - band) * inv;
-                near_lanes = near_lanes | and_not(active[g], near_end[g] < tnear[g]);
-                far_lanes = far_lanes | and_not(active[g], far_start[g] > tfar[g]);
-            }
-            const bool to_near = xsimd::any(near_lanes), to_far = xsimd::any(far_lanes);
-            const bool below_first = ((octant >> axis) & 1u) == 0;
-            const std::uint32_t near = below_first ? node.below_child() : node.below_child() + 1;
-            const std::uint32_t far = below_first ? node.below_child() + 1 : node.below_child();
-            if (to_near && to_far) {
-                Entry& entry = stack[top];
-                for (int g = 0; g < G; ++g) {
-                    // A NaN end (a parallel lane at the band's edge) keeps the whole range.
-                    const F far_tnear =
-                        xsimd::select(far_start[g] > tnear[g], far_start[g], tnear[g]);
-                    const F near_tfar = xsimd::select(near_end[g] < tfar[g], near_end[g], tfar[g]);
-                    const F start =
-                        xsimd::select(active[g] & (far_tnear <= tfar[g]), far_tnear, inf);
-                    entry.floor[g] = top > 0 ? std_min(start, stack[top - 1].floor[g]) : start;
-                    entry.tnear[g] = far_tnear;
-                    entry.tfar[g] = tfar[g];
-                    tfar[g] = near_tfar;
-                    reach[g] = reach_of(tnear[g], tfar[g]);
-                    active[g] = active[g] & (tnear[g] <= tfar[g]);
-                }
-                entry.node = far;
-                ++top;
-                index = near;
-            } else {
-                index = to_far ? far : near;
-            }
-            continue;
-        }
 
+    // The steps of the walk, each inlined into the loop below (named, they cost nothing:
+    // the same instructions as one loop body, callgrind).
+
+    // Pushes the far child with each lane's far range and narrows the lanes to the near one.
+    const auto push_far = [&](std::uint32_t far, const F(&near_end)[G], const F(&far_start)[G])
+        __attribute__((always_inline)) {
+        Entry& entry = stack[top];
+        for (int g = 0; g < G; ++g) {
+            // A NaN end (a parallel lane at the band's edge) keeps the whole range.
+            const F far_tnear = xsimd::select(far_start[g] > tnear[g], far_start[g], tnear[g]);
+            const F near_tfar = xsimd::select(near_end[g] < tfar[g], near_end[g], tfar[g]);
+            const F start = xsimd::select(active[g] & (far_tnear <= tfar[g]), far_tnear, inf);
+            entry.floor[g] = top > 0 ? std_min(start, stack[top - 1].floor[g]) : start;
+            entry.tnear[g] = far_tnear;
+            entry.tfar[g] = tfar[g];
+            tfar[g] = near_tfar;
+            reach[g] = reach_of(tnear[g], tfar[g]);
+            active[g] = active[g] & (tnear[g] <= tfar[g]);
+        }
+        entry.node = far;
+        ++top;
+    };
+
+    // An inner node: the child to visit next, the far one pushed when some lanes need both.
+    const auto inner_step = [&](const KdNode& node) __attribute__((always_inline)) {
+        count_visit(counters.inner_steps);
+        const int axis = node.axis();
+        const F split(node.split());
+        // The lanes of all packets are or-ed first, so that a step takes one branch per side
+        // whatever G is. The band and the ends are those of kd_traverse.cpp (NaN for a
+        // parallel lane exactly at the band's edge, which push_far reads as "both").
+        F near_end[G], far_start[G];
+        Mask<Arch> near_lanes = no_lanes<Arch>(), far_lanes = no_lanes<Arch>();
+        for (int g = 0; g < G; ++g) {
+            const F inv = rays[g].inv_dir[axis];
+            const F split_offset = split - rays[g].org[axis];
+            const F t_plane = xsimd::abs(split_offset * inv);
+            const F band =
+                terms[g].constant[axis] +
+                terms[g].per_t[axis] * xsimd::select(t_plane < reach[g], t_plane, reach[g]);
+            near_end[g] = (split_offset + band) * inv;
+            far_start[g] = (split_offset - band) * inv;
+            near_lanes = near_lanes | and_not(active[g], near_end[g] < tnear[g]);
+            far_lanes = far_lanes | and_not(active[g], far_start[g] > tfar[g]);
+        }
+        const bool to_near = xsimd::any(near_lanes), to_far = xsimd::any(far_lanes);
+        const bool below_first = ((octant >> axis) & 1u) == 0;
+        const std::uint32_t near = below_first ? node.below_child() : node.below_child() + 1;
+        const std::uint32_t far = below_first ? node.below_child() + 1 : node.below_child();
+        if (to_near && to_far) {
+            push_far(far, near_end, far_start);
+            return near;
+        }
+        return to_far ? far : near;
+    };
+
+    // A leaf: every block against every packet with active lanes.
+    const auto visit_leaf = [&](const KdNode& node) __attribute__((always_inline)) {
         count_visit(counters.leaves);
         const std::uint32_t end = node.first_block() + node.block_count();
         for (std::uint32_t b = node.first_block(); b < end; ++b) {
@@ -274,6 +279,11 @@ void traverse_kd_packets(std::span<const KdNode> nodes, std::span<const Block> b
             if constexpr (AnyHit)
                 if (!any_active) break;
         }
+    };
+
+    // After a leaf: retires the finished lanes and pops the next cell some lane still needs
+    // into `index`; false when the walk is over.
+    const auto next_cell = [&](std::uint32_t & index) __attribute__((always_inline)) {
         Mask<Arch> alive_lanes = no_lanes<Arch>();
         for (int g = 0; g < G; ++g) {
             if constexpr (!AnyHit) {
@@ -283,11 +293,10 @@ void traverse_kd_packets(std::span<const KdNode> nodes, std::span<const Block> b
             }
             alive_lanes = alive_lanes | alive[g];
         }
-        if (xsimd::none(alive_lanes)) return;
-
+        if (xsimd::none(alive_lanes)) return false;
         Mask<Arch> active_lanes = no_lanes<Arch>();
         do {
-            if (top == 0) return;
+            if (top == 0) return false;
             --top;
             for (int g = 0; g < G; ++g) {
                 tnear[g] = stack[top].tnear[g];
@@ -298,6 +307,18 @@ void traverse_kd_packets(std::span<const KdNode> nodes, std::span<const Block> b
             }
             index = stack[top].node;
         } while (xsimd::none(active_lanes));
+        return true;
+    };
+
+    std::uint32_t index = 0;
+    for (;;) {
+        const KdNode node = nodes[index];
+        if (!node.is_leaf()) {
+            index = inner_step(node);
+            continue;
+        }
+        visit_leaf(node);
+        if (!next_cell(index)) return;
     }
 }
 
