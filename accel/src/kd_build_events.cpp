@@ -74,8 +74,7 @@ struct NodeTask {
 struct Scratch {
     /// Tasks whose event lists hold more than this are freed, not pooled: the few big nodes
     /// near the root are built once, and pooling their lists kept their memory for the rest
-    /// of the build (dragon peak 386 MiB pooled, 242 MiB capped; the bunny's build runs the
-    /// same instructions either way).
+    /// of the build (docs/kdtree.md, "Build": the peak it saves and what it costs).
     static constexpr std::size_t kMaxRecycledEvents = std::size_t{1} << 16;
     std::vector<std::uint8_t> side;
     std::vector<std::uint32_t> remap;
@@ -235,9 +234,29 @@ class Builder {
     /// returns the emptied task to the scratch pool.
     std::pair<NodeTask, NodeTask> split_task(NodeTask task, const Split& split,
                                              Scratch& scratch) const {
-        const std::size_t n = task.tris.size();
-        std::vector<std::uint8_t>& side = scratch.side;
-        side.assign(n, kBoth);
+        classify_sides(task, split, scratch.side);
+        std::array<NodeTask, 2> child = {scratch.take(), scratch.take()};
+        make_children(task, split, scratch.side, child);
+        EventCounts kept{};
+        distribute_triangles(task, scratch, child, kept);
+        for (int k = 0; k < 3; ++k)
+            distribute_events(task, k, kept, scratch, child);
+        const double growth = static_cast<double>(child[0].tris.size() + child[1].tris.size()) /
+                              static_cast<double>(task.tris.size());
+        for (NodeTask& c : child)
+            c.duplication = task.duplication * growth;
+        scratch.recycle(std::move(task));
+        return {std::move(child[0]), std::move(child[1])};
+    }
+
+    /// Events the one-sided triangles carry into each child, per axis.
+    using EventCounts = std::size_t[2][3];
+
+    /// side[t]: whether triangle t lies below the plane only (it ends at or before it, or is
+    /// planar on the chosen side), above only, or straddles it.
+    static void classify_sides(const NodeTask& task, const Split& split,
+                               std::vector<std::uint8_t>& side) {
+        side.assign(task.tris.size(), kBoth);
         for (const Event& e : task.events[split.axis]) {
             if (e.type() == kEnd && e.pos <= split.pos) {
                 side[e.tri()] = kBelowOnly;
@@ -248,8 +267,12 @@ class Builder {
                 side[e.tri()] = below ? kBelowOnly : kAboveOnly;
             }
         }
+    }
 
-        std::array<NodeTask, 2> child = {scratch.take(), scratch.take()};
+    /// The children's voxels and depth, with room for their triangles.
+    static void make_children(const NodeTask& task, const Split& split,
+                              const std::vector<std::uint8_t>& side,
+                              std::array<NodeTask, 2>& child) {
         std::size_t one_sided[3] = {0, 0, 0};
         for (std::uint8_t s : side)
             ++one_sided[s];
@@ -261,17 +284,22 @@ class Builder {
         }
         child[kBelowOnly].voxel.hi[split.axis] = split.pos;
         child[kAboveOnly].voxel.lo[split.axis] = split.pos;
+    }
 
-        // New local indices, in parent order so that renumbering keeps the event order; the
-        // straddling triangles get fresh events from their clipped boxes.
-        std::vector<std::uint32_t>& remap = scratch.remap;
-        remap.resize(n);
-        std::size_t kept[2][3] = {};
+    /// Each triangle to its child or children. One-sided triangles keep their events
+    /// (counted in `kept`) under a new local index, in parent order so that renumbering keeps
+    /// the event order (scratch.remap); each straddling triangle is clipped to each child's
+    /// voxel and gets fresh events there from its clipped box (scratch.fresh).
+    void distribute_triangles(const NodeTask& task, Scratch& scratch,
+                              std::array<NodeTask, 2>& child, EventCounts& kept) const {
+        const std::vector<std::uint8_t>& side = scratch.side;
+        const std::size_t n = task.tris.size();
+        scratch.remap.resize(n);
         for (std::uint32_t t = 0; t < n; ++t) {
             const std::uint32_t tri = task.tris[t];
             if (side[t] != kBoth) {
                 NodeTask& c = child[side[t]];
-                remap[t] = static_cast<std::uint32_t>(c.tris.size());
+                scratch.remap[t] = static_cast<std::uint32_t>(c.tris.size());
                 c.tris.push_back(tri);
                 c.flat.push_back(task.flat[t]);
                 for (int k = 0; k < 3; ++k)
@@ -298,41 +326,37 @@ class Builder {
                 child[s].flat.push_back(flat_axes(boxes[s]));
             }
         }
+    }
 
-        // Per axis: the kept events (renumbered, still sorted) at the front of the child's
-        // exact-size list, then the sorted fresh events merged in from the back. The copy is
-        // branch-free: every event is written to both lists and only the side it belongs to
-        // advances (off the split axis the sides alternate at random and a branch on them
-        // mispredicts about half the time); one slot of slack takes the last write.
-        for (int k = 0; k < 3; ++k) {
-            Event* out[2];
-            std::size_t fill[2] = {0, 0};
-            for (int s = 0; s < 2; ++s) {
-                child[s].events[k].resize(kept[s][k] + scratch.fresh[s][k].size() + 1);
-                out[s] = child[s].events[k].data();
-            }
-            for (const Event& e : task.events[k]) {
-                const std::uint32_t t = e.tri();
-                const Event renumbered{e.pos, (e.code & ~Event::kTriMask) | remap[t]};
-                out[0][fill[0]] = renumbered;
-                out[1][fill[1]] = renumbered;
-                fill[0] += side[t] == kBelowOnly;
-                fill[1] += side[t] == kAboveOnly;
-            }
-            for (int s = 0; s < 2; ++s) {
-                child[s].events[k].pop_back();
-                std::vector<Event>& fresh = scratch.fresh[s][k];
-                std::sort(fresh.begin(), fresh.end());
-                merge_from_back(child[s].events[k], kept[s][k], fresh);
-                fresh.clear();
-            }
+    /// Axis k of both children: the kept events (renumbered, still sorted) at the front of
+    /// the child's exact-size list, then the sorted fresh events merged in from the back. The
+    /// copy is branch-free: every event is written to both lists and only the side it belongs
+    /// to advances (off the split axis the sides alternate at random and a branch on them
+    /// mispredicts about half the time); one slot of slack takes the last write.
+    static void distribute_events(const NodeTask& task, int k, const EventCounts& kept,
+                                  Scratch& scratch, std::array<NodeTask, 2>& child) {
+        const std::vector<std::uint8_t>& side = scratch.side;
+        Event* out[2];
+        std::size_t fill[2] = {0, 0};
+        for (int s = 0; s < 2; ++s) {
+            child[s].events[k].resize(kept[s][k] + scratch.fresh[s][k].size() + 1);
+            out[s] = child[s].events[k].data();
         }
-        const double growth = static_cast<double>(child[0].tris.size() + child[1].tris.size()) /
-                              static_cast<double>(n);
-        for (NodeTask& c : child)
-            c.duplication = task.duplication * growth;
-        scratch.recycle(std::move(task));
-        return {std::move(child[0]), std::move(child[1])};
+        for (const Event& e : task.events[k]) {
+            const std::uint32_t t = e.tri();
+            const Event renumbered{e.pos, (e.code & ~Event::kTriMask) | scratch.remap[t]};
+            out[0][fill[0]] = renumbered;
+            out[1][fill[1]] = renumbered;
+            fill[0] += side[t] == kBelowOnly;
+            fill[1] += side[t] == kAboveOnly;
+        }
+        for (int s = 0; s < 2; ++s) {
+            child[s].events[k].pop_back();
+            std::vector<Event>& fresh = scratch.fresh[s][k];
+            std::sort(fresh.begin(), fresh.end());
+            merge_from_back(child[s].events[k], kept[s][k], fresh);
+            fresh.clear();
+        }
     }
 
     /// out[0, kept) and `fresh` are sorted; out has room for both. Merges fresh in, from the
