@@ -11,7 +11,7 @@
 //       shared meshes are there, the built-in default scene otherwise (printed in the context as
 //       "trace_scene").
 //
-// Validate before timing (STYLE.md, practice 11): every build benchmark first checks 256
+// Validate before timing (../shared/STYLE.md, practice 11): every build benchmark first checks 256
 // random rays of its tree against brute force over all triangles, and every trace benchmark
 // first compares all its rays with Embree's watertight single-ray answers (kdpack-bench's
 // agreement rule, at most 0.01 % mismatching rays); a failure stops the benchmark with

@@ -10,7 +10,7 @@
 // ray_hit_rate). A kernel touches at most ~30 KB (packets, hits, triangles or blocks), so it
 // runs from L1/L2.
 //
-// Validate before timing (STYLE.md, practice 11): each benchmark first runs its kernel and
+// Validate before timing (../shared/STYLE.md, practice 11): each benchmark first runs its kernel and
 // the scalar table over all its inputs and stops with SkipWithError unless every output bit
 // agrees (the kernels are bit-identical to the references, docs/numerics.md).
 //

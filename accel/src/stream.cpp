@@ -28,8 +28,7 @@ namespace kdpack {
 namespace {
 
 /// Rays sorted together. Larger chunks give more coherent packets for incoherent input
-/// (measured in docs/traversal.md: 4096 -> 65536 rays gains 1.4x on shuffled diffuse rays);
-/// the scratch is 16 bytes per ray of a chunk, 1 MiB per thread.
+/// (docs/traversal.md has the measurement); the scratch is 16 bytes per ray of a chunk.
 constexpr std::size_t kChunk = 65536;
 
 /// Bits of the sort key: 3 for the direction octant above 27 for the origin's Morton code.

@@ -1,5 +1,5 @@
 // What a kdpack-bench run measured, and its two renderings: the human table on stdout and
-// the JSON report (the shape of issue 6, plus spreads, build variants and per-mode agreement).
+// the JSON report (its fields: docs/benchmarks.md, "Method").
 #pragma once
 
 #include <cstddef>

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Smoke run of kdpack-bench: a small image on a small scene, every workload, engine and mode,
-then checks the exit status, the PNG and the JSON report's shape (issue 6's fields).
+then checks the exit status, the PNG and the JSON report's shape (the fields docs/benchmarks.md lists).
 
     bench_smoke.py <kdpack-bench binary> <output dir>
 """

@@ -72,8 +72,9 @@ double steps_per_ray(const TraversalStats& s) {
 
 } // namespace
 
-// With the band of the whole scene's largest coordinate, a 1e5 floor made a single ray take
-// 31,216 steps instead of 26 (issue 19); the tree itself is about the same whatever the size.
+// With the band of the whole scene's largest coordinate a huge floor made every ray visit
+// most of the model's cells (docs/kdtree.md, "Robustness"); the tree itself is about the same
+// whatever the floor's size.
 TEST(Floor, AHugeFloorDoesNotWidenTheModelsCells) {
     const std::vector<Ray> rays = view_rays();
     const TestMesh small = model_on_floor(1.0f);

@@ -1,5 +1,5 @@
 // Secondary ray workloads generated from primary hits: shadow rays to a point light, ambient
-// occlusion rays and diffuse bounce rays, as in issue 6. Every generator is deterministic
+// occlusion rays and diffuse bounce rays (docs/scenes.md, "Workloads: workloads.hpp"). Every generator is deterministic
 // (ray i's random numbers depend only on the seed and the index of its primary ray, so the
 // result does not depend on thread count or order) and writes plain std::vector<kdpack::Ray>
 // buffers that any engine can trace.
