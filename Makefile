@@ -6,11 +6,13 @@
 #   make lint      clang-tidy (.clang-tidy) on the library and support sources; fails on any finding
 #   make fuzz      build the libFuzzer targets (clang) in build-fuzz and run each FUZZ_SECONDS
 #   make fuzz-smoke  the same build, each target only replays its committed seed corpus
+#   make vectorization-check  ctest -L vectorization with VECTORIZATION_CXX (default clang++-14)
 BUILD ?= build
 JOBS ?= 2
 CMAKE_FLAGS ?=
 
-.PHONY: deps configure build test bench clean sanitize lint fuzz-build fuzz fuzz-smoke
+.PHONY: deps configure build test bench clean sanitize lint fuzz-build fuzz fuzz-smoke \
+        vectorization-check
 
 deps:
 	bash cmake/install-deps.sh
@@ -84,3 +86,17 @@ fuzz: fuzz-build
 
 fuzz-smoke: fuzz-build
 	bash tests/fuzz/run.sh $(FUZZ_BUILD) 0 $(FUZZ_TARGETS)
+
+# The vectorization label (SIMD == scalar on every ISA, the object-code guard of the kernels and
+# the traversal) with another compiler, in its own tree, building only what the label runs:
+#   make vectorization-check VECTORIZATION_CXX=clang++-14   (docs/vectorization.md)
+VECTORIZATION_CXX ?= clang++-14
+VECTORIZATION_BUILD ?= build-vectorization-$(notdir $(VECTORIZATION_CXX))
+
+vectorization-check:
+	bash cmake/install-deps.sh clang
+	cmake -S . -B $(VECTORIZATION_BUILD) -DCMAKE_BUILD_TYPE=Release \
+	  -DCMAKE_CXX_COMPILER=$(VECTORIZATION_CXX) -DKDPACK_BUILD_BENCHMARKS=OFF \
+	  -DKDPACK_BUILD_EXAMPLES=OFF -DKDPACK_WITH_TOOLS=OFF -DKDPACK_WITH_EMBREE=OFF $(CMAKE_FLAGS)
+	cmake --build $(VECTORIZATION_BUILD) -j$(JOBS) --target kdpack_vectorization_tests
+	ctest --test-dir $(VECTORIZATION_BUILD) --output-on-failure -j$(JOBS) -L vectorization

@@ -19,6 +19,11 @@ endif()
 # results are bit-identical (docs/numerics.md, "SIMD vs scalar tolerances").
 foreach(isa ${KDPACK_SIMD_ISAS})
   list(APPEND KDPACK_ISA_FLAGS_${isa} -ffp-contract=off)
+  # A compiler engineer's hook: extra flags for one ISA's TUs only (kernels, traversal and the
+  # tests' per-ISA checks), e.g. -DKDPACK_ISA_EXTRA_FLAGS_avx2=-fno-inline to see what the
+  # vectorization guard says when one ISA's hot loops stop inlining (docs/vectorization.md).
+  set(KDPACK_ISA_EXTRA_FLAGS_${isa} "" CACHE STRING "Extra compile flags for the ${isa} TUs")
+  list(APPEND KDPACK_ISA_FLAGS_${isa} ${KDPACK_ISA_EXTRA_FLAGS_${isa}})
 endforeach()
 
 # kdpack_add_isa_objects(<prefix> TEMPLATE <file.cpp.in> [INCLUDES <dir>...] [LIBS <target>...])

@@ -4,8 +4,9 @@
 # missing.
 #   install-deps.sh            the core list below (make test, make bench, make sanitize)
 #   install-deps.sh fuzz lint  also the optional groups: fuzz = clang + libFuzzer runtime
-#                              (make fuzz), lint = clang-tidy (make lint). They stay out of
-#                              the core list: a plain build never needs them.
+#                              (make fuzz), lint = clang-tidy (make lint), clang = clang-14
+#                              (make vectorization-check). They stay out of the core list: a
+#                              plain build never needs them.
 set -euo pipefail
 
 packages=(
@@ -21,7 +22,8 @@ for group in "$@"; do
   case "$group" in
     fuzz) packages+=(clang-14 libclang-rt-14-dev) ;; # libFuzzer + ASan/UBSan runtimes for clang
     lint) packages+=(clang-tidy-14) ;;               # clang-tidy-14 and run-clang-tidy-14
-    *) echo "install-deps: unknown group '$group' (known: fuzz lint)" >&2; exit 2 ;;
+    clang) packages+=(clang-14) ;;                   # a second compiler for the guard
+    *) echo "install-deps: unknown group '$group' (known: fuzz lint clang)" >&2; exit 2 ;;
   esac
 done
 

@@ -4,11 +4,11 @@ kdpack_add_test(kd_traverse_test SOURCES kd_traverse_test.cpp LIBS kdpack::accel
 if(TARGET kdpack_support)
   kdpack_add_test(kd_scenes_test SOURCES kd_scenes_test.cpp LIBS kdpack::accel kdpack::support
                   LABELS "accel;scenes")
+  kdpack_add_test(packet_test SOURCES packet_test.cpp LIBS kdpack::accel kdpack::support
+                  LABELS "accel")
+  kdpack_add_test(group_test SOURCES group_test.cpp LIBS kdpack::accel kdpack::support
+                  LABELS "accel")
 endif()
-kdpack_add_test(packet_test SOURCES packet_test.cpp LIBS kdpack::accel kdpack::support
-                LABELS "accel")
 kdpack_add_test(scene_test SOURCES scene_test.cpp LIBS kdpack::accel LABELS "accel")
 kdpack_add_test(stream_test SOURCES stream_test.cpp LIBS kdpack::accel LABELS "accel")
-kdpack_add_test(group_test SOURCES group_test.cpp LIBS kdpack::accel kdpack::support
-                LABELS "accel")
 kdpack_add_test(stats_test SOURCES stats_test.cpp LIBS kdpack::accel LABELS "accel")

@@ -71,3 +71,9 @@ kdpack_add_test(watertight_equivalence_test SOURCES watertight_equivalence_test.
                 LIBS kdpack::kernels LABELS "vectorization;simd" TIMEOUT 120)
 set_property(SOURCE watertight_equivalence_test.cpp APPEND PROPERTY COMPILE_OPTIONS
              -ffp-contract=off)
+
+# Everything `ctest -L vectorization` runs, as one build target (a build with another compiler
+# builds only this: make vectorization-check, docs/vectorization.md).
+add_custom_target(kdpack_vectorization_tests
+                  DEPENDS ${KDPACK_EQUIVALENCE_TESTS} shims_test dispatch_test
+                          watertight_equivalence_test kdpack_kernels kdpack_accel)

@@ -145,8 +145,12 @@ foreach(line IN LISTS dump)
     set(target "${CMAKE_MATCH_1}")
     string(REGEX REPLACE "[-+]0x[0-9a-f]+$" "" target "${target}")
     if(last_branch STREQUAL "call")
-      list(POP_BACK calls_${current})
-      list(APPEND calls_${current} "${target}")
+      # A relocation against a section (a local function: .text+offset) says less than the
+      # name objdump printed with the call; keep that one.
+      if(NOT target MATCHES "^\\.")
+        list(POP_BACK calls_${current})
+        list(APPEND calls_${current} "${target}")
+      endif()
     elseif(target MATCHES "^\\.text\\.unlikely" OR target STREQUAL "${base_${current}} (clone .cold)")
       # A jump into the function's own cold part: not a call.
     else()

@@ -38,8 +38,10 @@ struct WatertightRay {
     float sx = 0.0f, sy = 0.0f, sz = 0.0f;
 };
 
-/// `ray` prepared for the watertight test.
-inline WatertightRay prepare_watertight(const Ray& ray) {
+/// `ray` prepared for the watertight test. Always inlined: it is the set-up of every
+/// watertight kernel and traversal, which the vectorization guard requires to call nothing
+/// out of line (Clang 14 would otherwise keep it a call).
+[[gnu::always_inline]] inline WatertightRay prepare_watertight(const Ray& ray) {
     WatertightRay w;
     const Vec3 d = ray.direction;
     if (!is_finite(ray.origin) || !is_finite(d) || d == Vec3{} || !(ray.tmin <= ray.tmax)) return w;
