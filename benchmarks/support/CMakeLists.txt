@@ -4,6 +4,7 @@ find_package(assimp CONFIG REQUIRED)
 find_package(ZLIB REQUIRED)
 
 add_library(kdpack_support STATIC
+  src/content.cpp
   src/gzip.cpp
   src/mesh_io.cpp
   src/assimp_import.cpp

@@ -57,6 +57,43 @@ inline Bytes gzip_bytes(const Bytes& raw) {
     return out;
 }
 
+/// gzip of `prefix` followed by `count` copies of `unit`, built in time and memory of one
+/// copy: the unit is deflated once after a full flush (which makes its blocks independent of
+/// what precedes them) and its compressed bytes are repeated; the CRC-32 is combined. A
+/// gigabyte of zeros (1 MiB units) is a 1 MB file made in milliseconds: a gzip bomb.
+inline Bytes gzip_repeated(const Bytes& prefix, const Bytes& unit, std::size_t count) {
+    z_stream zs{};
+    deflateInit2(&zs, 9, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY); // raw deflate: own wrapper
+    auto deflate_part = [&zs](const Bytes& in, int flush) {
+        Bytes out(deflateBound(&zs, in.size()) + 64);
+        zs.next_in = const_cast<Bytef*>(in.data());
+        zs.avail_in = static_cast<uInt>(in.size());
+        zs.next_out = out.data();
+        zs.avail_out = static_cast<uInt>(out.size());
+        deflate(&zs, flush);
+        out.resize(out.size() - zs.avail_out);
+        return out;
+    };
+    Bytes gz = {0x1f, 0x8b, 8, 0, 0, 0, 0, 0, 0, 3}; // deflate, no name, no time, Unix
+    const Bytes head = deflate_part(prefix, Z_FULL_FLUSH);
+    const Bytes body = deflate_part(unit, Z_FULL_FLUSH);
+    const Bytes tail = deflate_part({}, Z_FINISH);
+    deflateEnd(&zs);
+    gz.insert(gz.end(), head.begin(), head.end());
+    uLong crc = crc32(0, prefix.data(), static_cast<uInt>(prefix.size()));
+    const uLong unit_crc = crc32(0, unit.data(), static_cast<uInt>(unit.size()));
+    for (std::size_t i = 0; i < count; ++i) {
+        gz.insert(gz.end(), body.begin(), body.end());
+        crc = crc32_combine(crc, unit_crc, static_cast<z_off_t>(unit.size()));
+    }
+    gz.insert(gz.end(), tail.begin(), tail.end());
+    const auto size = static_cast<std::uint32_t>(prefix.size() + count * unit.size());
+    for (const std::uint32_t word : {static_cast<std::uint32_t>(crc), size})
+        for (int byte = 0; byte < 4; ++byte)
+            gz.push_back(static_cast<unsigned char>(word >> 8 * byte));
+    return gz;
+}
+
 /// A scratch folder in memory when the system has one (the tests write a few thousand small
 /// files; on a busy disk that alone took tens of seconds), else the temp folder.
 inline std::filesystem::path scratch_root() {

@@ -5,11 +5,13 @@
 #include <cctype>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
+#include <limits>
+#include <new>
 #include <span>
+#include <stdexcept>
 
 #include "assimp_import.hpp"
-#include "gzip.hpp"
+#include "content.hpp"
 #include "kdpack/error.hpp"
 #include "off_reader.hpp"
 #include "ply_reader.hpp"
@@ -49,20 +51,6 @@ const char* hint_of(Format f) {
     return hints[static_cast<int>(f)];
 }
 
-std::vector<unsigned char> read_file(const std::filesystem::path& path, const std::string& what) {
-    std::error_code ec;
-    const auto status = std::filesystem::status(path, ec);
-    if (!std::filesystem::exists(status)) throw Error(ErrorCode::io, what + ": file not found");
-    if (std::filesystem::is_directory(status))
-        throw Error(ErrorCode::io, what + ": is a directory, not a mesh file");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error(ErrorCode::io, what + ": cannot open for reading");
-    std::vector<unsigned char> bytes{std::istreambuf_iterator<char>(in),
-                                     std::istreambuf_iterator<char>()};
-    if (in.bad()) throw Error(ErrorCode::io, what + ": read error");
-    return bytes;
-}
-
 /// Bytes other than tab, newline, vertical tab, form feed and carriage return below 0x20 do
 /// not occur in text files; one of them means binary garbage.
 bool looks_like_text(std::span<const unsigned char> data) {
@@ -80,16 +68,21 @@ std::uint32_t read_u32_le(std::span<const unsigned char> data, std::size_t at) {
            std::uint32_t{data[at + 2]} << 16 | std::uint32_t{data[at + 3]} << 24;
 }
 
-/// Checks the GLB 2.0 container: header, then chunks whose lengths fit in the file, the first
-/// being JSON. assimp trusts the chunk lengths and allocates what they say (a corrupt length
-/// of 4 GiB made it allocate 4 GiB and spend minutes), so this runs before assimp.
-void check_glb_container(std::span<const unsigned char> data, const std::string& what) {
+/// The total length a GLB 2.0 header declares, after checking its magic and version.
+std::size_t glb_declared_length(std::span<const unsigned char> data, const std::string& what) {
     if (!starts_with(data, "glTF"))
         throw Error(ErrorCode::io, what + ": not a GLB file (no 'glTF' magic)");
     if (data.size() < 20) throw Error(ErrorCode::io, what + ": GLB header is cut off");
     if (read_u32_le(data, 4) != 2)
         throw Error(ErrorCode::io, what + ": unsupported GLB version (only glTF 2.0 binary)");
-    const std::size_t length = read_u32_le(data, 8);
+    return read_u32_le(data, 8);
+}
+
+/// Checks the GLB 2.0 container: header, then chunks whose lengths fit in the file, the first
+/// being JSON. assimp trusts the chunk lengths and allocates what they say (a corrupt length
+/// of 4 GiB made it allocate 4 GiB and spend minutes), so this runs before assimp.
+void check_glb_container(std::span<const unsigned char> data, const std::string& what) {
+    const std::size_t length = glb_declared_length(data, what);
     if (length > data.size())
         throw Error(ErrorCode::io, what + ": GLB header declares " + std::to_string(length) +
                                        " bytes but the file has " + std::to_string(data.size()));
@@ -131,6 +124,24 @@ void check_signature(Format format, std::span<const unsigned char> data, const s
     }
 }
 
+/// What the header at the start of a gzip'd file allows its content to be (content.hpp).
+std::size_t header_bound(Format format, std::span<const unsigned char> head,
+                         const std::string& what) {
+    switch (format) {
+    case Format::ply:
+        return detail::ply_content_bound(head, what);
+    case Format::off:
+        return detail::off_content_bound(head, what);
+    case Format::glb:
+        return glb_declared_length(head, what);
+    case Format::obj: // no sizes declared: only LoadOptions::max_bytes bounds them
+    case Format::gltf:
+        check_signature(format, head, what);
+        break;
+    }
+    return std::numeric_limits<std::size_t>::max();
+}
+
 void check_indices(const Mesh& mesh, const std::string& what) {
     if (mesh.indices.empty()) throw Error(ErrorCode::io, what + ": no triangles in file");
     const std::size_t vertices = mesh.vertex_count();
@@ -139,9 +150,30 @@ void check_indices(const Mesh& mesh, const std::string& what) {
         throw Error(ErrorCode::io, what + ": vertex index out of range");
 }
 
+/// load_mesh() apart from naming the mesh; `content` is set to the content's size once known.
+Mesh load(const std::filesystem::path& path, Format format, bool gzipped,
+          const LoadOptions& options, const std::string& what, std::size_t& content) {
+    const std::vector<unsigned char> bytes = detail::read_content(
+        path, gzipped, options.max_bytes,
+        [&](std::span<const unsigned char> head) { return header_bound(format, head, what); },
+        what);
+    content = bytes.size();
+    if (bytes.empty())
+        throw Error(ErrorCode::io,
+                    what + (gzipped ? ": empty after decompression" : ": empty file"));
+    check_signature(format, bytes, what);
+
+    Mesh mesh = format == Format::ply   ? detail::read_ply(bytes, what)
+                : format == Format::off ? detail::read_off(bytes, what)
+                : gzipped               ? detail::assimp_import_memory(bytes, hint_of(format), what)
+                                        : detail::assimp_import_file(path, what);
+    check_indices(mesh, what);
+    return mesh;
+}
+
 } // namespace
 
-Mesh load_mesh(const std::filesystem::path& path) {
+Mesh load_mesh(const std::filesystem::path& path, const LoadOptions& options) {
     const std::string what = path.string();
     std::string ext = lower(path.extension().string());
     std::filesystem::path inner = path;
@@ -151,21 +183,24 @@ Mesh load_mesh(const std::filesystem::path& path) {
         ext = lower(inner.extension().string());
     }
     const Format format = format_of(ext, what);
-
-    std::vector<unsigned char> bytes = read_file(path, what);
-    if (bytes.empty()) throw Error(ErrorCode::io, what + ": empty file");
-    if (gzipped) {
-        bytes = detail::gunzip(bytes, what);
-        if (bytes.empty()) throw Error(ErrorCode::io, what + ": empty after decompression");
+    // The allocations sized by the file name their bytes themselves (allocation.hpp); any
+    // other that fails (a vector growing, assimp's own) still names the file, not just
+    // std::bad_alloc.
+    std::size_t content = 0;
+    const auto out_of_memory = [&](const std::exception& e) {
+        return Error(ErrorCode::out_of_memory, what + ": out of memory (" + e.what() +
+                                                   ") while loading " + std::to_string(content) +
+                                                   " bytes of content");
+    };
+    Mesh mesh;
+    try {
+        mesh = load(path, format, gzipped, options, what, content);
+    } catch (const std::bad_alloc& e) {
+        throw out_of_memory(e);
+    } catch (const std::length_error& e) {
+        throw out_of_memory(e);
     }
-    check_signature(format, bytes, what);
-
-    Mesh mesh = format == Format::ply   ? detail::read_ply(bytes, what)
-                : format == Format::off ? detail::read_off(bytes, what)
-                : gzipped               ? detail::assimp_import_memory(bytes, hint_of(format), what)
-                                        : detail::assimp_import_file(path, what);
     mesh.name = inner.stem().string();
-    check_indices(mesh, what);
     return mesh;
 }
 

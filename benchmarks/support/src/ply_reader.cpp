@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <optional>
 
+#include "allocation.hpp"
+#include "content.hpp"
 #include "polygon.hpp"
 #include "text_scan.hpp"
 
@@ -44,6 +47,12 @@ std::optional<Type> parse_type(std::string_view name) {
 std::size_t size_of(Type t) {
     constexpr std::array<std::size_t, 8> kSizes{1, 1, 2, 2, 4, 4, 4, 8};
     return kSizes[static_cast<int>(t)];
+}
+
+/// The longest list a count of type `t` can announce.
+std::size_t max_list_length(Type t) {
+    constexpr std::array<std::size_t, 6> kMax{127, 255, 32767, 65535, 2147483647, 4294967295};
+    return kMax[static_cast<int>(t)]; // list counts are integer types (parse_header checks)
 }
 
 struct Property {
@@ -125,6 +134,39 @@ Header parse_header(std::span<const unsigned char> bytes, const std::string& wha
     return header;
 }
 
+/// One value in ASCII takes at least a digit and a separator; at most (for the content bound)
+/// this many characters: a double with 17 digits and an exponent takes 24, with its separator.
+constexpr std::size_t kMinAsciiValueBytes = 2;
+constexpr std::size_t kMaxAsciiValueBytes = 64;
+
+std::size_t min_value_bytes(Type type, Encoding encoding) {
+    return encoding == Encoding::ascii ? kMinAsciiValueBytes : size_of(type);
+}
+
+/// The fewest bytes one item of `e` takes: every list empty.
+std::size_t min_item_bytes(const Element& e, Encoding encoding) {
+    std::size_t bytes = 0;
+    for (const Property& p : e.properties)
+        bytes += min_value_bytes(p.list_count.value_or(p.type), encoding);
+    return bytes;
+}
+
+/// The most bytes one item of `e` can take: every list as long as its count type allows.
+std::size_t max_item_bytes(const Element& e, Encoding encoding) {
+    const bool ascii = encoding == Encoding::ascii;
+    std::size_t bytes = 0;
+    for (const Property& p : e.properties) {
+        const std::size_t value = ascii ? kMaxAsciiValueBytes : size_of(p.type);
+        const std::size_t list =
+            p.list_count ? saturating_mul(max_list_length(*p.list_count), value) : 0;
+        const std::size_t count = !p.list_count ? value
+                                  : ascii       ? kMaxAsciiValueBytes
+                                                : size_of(*p.list_count);
+        bytes = saturating_add(bytes, saturating_add(count, list));
+    }
+    return bytes;
+}
+
 /// Reads values one by one from the data section, in the file's encoding.
 class ValueReader {
   public:
@@ -149,9 +191,13 @@ class ValueReader {
             std::reverse(raw, raw + n);
         return decode(type, raw);
     }
-    /// Bytes (binary) or characters (ascii) not yet read: bounds every declared count.
-    std::size_t remaining() const {
-        return encoding_ == Encoding::ascii ? text_.remaining() : data_.size() - pos_;
+    /// How many more items of at least `item_bytes` bytes (binary) or characters (ascii) the
+    /// data can hold: bounds every declared count before anything is allocated for it. The
+    /// last ASCII item of a file may lack its separator.
+    std::size_t fits(std::size_t item_bytes) const {
+        const std::size_t left =
+            encoding_ == Encoding::ascii ? text_.remaining() + 1 : data_.size() - pos_;
+        return left / std::max<std::size_t>(item_bytes, 1);
     }
 
   private:
@@ -208,12 +254,14 @@ Mesh read_ply(std::span<const unsigned char> bytes, const std::string& what) {
     bool have_faces = false;
     std::vector<std::int64_t> corners;
     for (const Element& e : header.elements) {
-        // Every item needs at least one byte (binary) or two characters (ascii "0 "), so a
-        // count beyond that is a lie; checking first also avoids allocating for it.
-        if (e.count > in.remaining())
+        // A count beyond what the rest of the data can hold at the item's smallest size is a
+        // lie; checking first also keeps it from sizing an allocation.
+        const std::size_t min_item = min_item_bytes(e, header.encoding);
+        if (e.count > in.fits(min_item))
             throw Error(ErrorCode::io, what + ": element '" + e.name + "' declares " +
-                                           std::to_string(e.count) +
-                                           " items, more than the file holds");
+                                           std::to_string(e.count) + " items of at least " +
+                                           std::to_string(min_item) +
+                                           " bytes, more than the file holds");
         const bool is_vertex = e.name == "vertex";
         const bool is_face = e.name == "face";
         std::array<int, 3> xyz{-1, -1, -1};
@@ -233,22 +281,26 @@ Mesh read_ply(std::span<const unsigned char> bytes, const std::string& what) {
             if (e.count > std::numeric_limits<std::uint32_t>::max())
                 throw Error(ErrorCode::io, what + ": more than 2^32 vertices");
             vertex_count = e.count;
-            mesh.positions.resize(3 * vertex_count);
+            checked_size(mesh.positions, 3 * vertex_count, what);
         }
         if (is_face) {
             if (list < 0)
                 throw Error(ErrorCode::io, what + ": element 'face' has no vertex_indices list");
             have_faces = true;
-            mesh.indices.reserve(3 * e.count);
+            // Room for the triangles the data can hold, not for every face the header claims.
+            const std::size_t triangle =
+                min_item + 3 * min_value_bytes(e.properties[list].type, header.encoding);
+            checked_size(mesh.indices, 3 * std::min(e.count, in.fits(triangle)), what, true);
         }
         for (std::uint64_t item = 0; item < e.count; ++item) {
             for (std::size_t p = 0; p < e.properties.size(); ++p) {
                 const Property& prop = e.properties[p];
                 if (prop.list_count) {
                     const double n = in.read(*prop.list_count);
-                    if (!(n >= 0.0) || n > static_cast<double>(in.remaining()))
+                    const auto fit = in.fits(min_value_bytes(prop.type, header.encoding));
+                    if (!(n >= 0.0) || n > static_cast<double>(fit))
                         throw Error(ErrorCode::io, what + ": list length out of range");
-                    corners.resize(static_cast<std::size_t>(n));
+                    checked_size(corners, static_cast<std::size_t>(n), what);
                     for (auto& c : corners)
                         c = as_index(in.read(prop.type), what);
                     if (static_cast<int>(p) == list)
@@ -265,6 +317,14 @@ Mesh read_ply(std::span<const unsigned char> bytes, const std::string& what) {
     if (vertex_count == 0 && !have_faces)
         throw Error(ErrorCode::io, what + ": PLY file has no vertex or face element");
     return mesh;
+}
+
+std::size_t ply_content_bound(std::span<const unsigned char> head, const std::string& what) {
+    const Header header = parse_header(head, what);
+    std::size_t bytes = header.data_offset;
+    for (const Element& e : header.elements)
+        bytes = saturating_add(bytes, saturating_mul(e.count, max_item_bytes(e, header.encoding)));
+    return bytes;
 }
 
 } // namespace kdpack::tools::detail

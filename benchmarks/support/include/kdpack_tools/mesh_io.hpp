@@ -5,8 +5,12 @@
 // triangulated, every mesh of a multi-mesh file is appended with its node transform applied,
 // and vertex and triangle order are kept (no vertex welding), so triangle counts match the
 // table in ../shared/scenes/README.md. Any problem with a file -- missing, empty, truncated,
-// malformed, binary garbage, indices out of range, no triangles -- is reported as
-// kdpack::Error(ErrorCode::io) whose message starts with the path. See docs/scenes.md.
+// malformed, binary garbage, indices out of range, no triangles, a gzip stream inflating past
+// what its header declares -- is reported as kdpack::Error(ErrorCode::io) whose message starts
+// with the path. Memory is bounded by what the file holds: every count read from a file is
+// checked against the bytes left before it sizes an allocation, and content beyond
+// LoadOptions::max_bytes, or an allocation that fails, is Error(ErrorCode::out_of_memory)
+// naming the file and the bytes. See docs/scenes.md and docs/robustness.md.
 #pragma once
 
 #include <cstddef>
@@ -36,9 +40,19 @@ struct Mesh {
     std::size_t vertex_count() const { return positions.size() / 3; }
 };
 
+struct LoadOptions {
+    /// The most bytes of content (after decompression) a load may hold. A larger file, or a
+    /// gzip stream inflating past it, is Error(out_of_memory) before more is read or
+    /// inflated. 2 GiB: 7 times the binary PLY (300 MB) of the 16 million triangles that a
+    /// kd-tree build on a 24 GB machine accepts, room for its ASCII form too; the largest
+    /// shared scene (dragon) is 17 MB.
+    std::size_t max_bytes = std::size_t{2} << 30;
+};
+
 /// Loads a triangle mesh from `path` (format chosen by extension: .obj .ply .off .gltf .glb,
-/// each optionally followed by .gz). Throws kdpack::Error(ErrorCode::io) on any failure.
-Mesh load_mesh(const std::filesystem::path& path);
+/// each optionally followed by .gz). Throws kdpack::Error: ErrorCode::io for a bad or missing
+/// file, ErrorCode::out_of_memory past options.max_bytes or when an allocation fails.
+Mesh load_mesh(const std::filesystem::path& path, const LoadOptions& options = {});
 
 /// One line with the name, triangle and vertex counts and the bounds, for logs and tools.
 std::string describe(const Mesh& mesh);
