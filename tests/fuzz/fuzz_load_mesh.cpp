@@ -4,7 +4,9 @@
 // KDPACK_FUZZ_FORMAT indexes kFormats; with KDPACK_FUZZ_GZIP the first byte picks the format
 // and the rest is the gzip'd file. The contract (mesh_io.hpp): a file either loads as a
 // consistent mesh or throws kdpack::Error(io). Anything else (a crash, another exception, a
-// mesh with an out-of-range index) aborts.
+// mesh with an out-of-range index) aborts; so does Error(out_of_memory), which needs content
+// beyond LoadOptions::max_bytes (2 GiB) or a failed allocation, and an input of kilobytes
+// reaches neither unless a count read from it sizes an allocation unchecked.
 #include <array>
 #include <cstddef>
 #include <cstdint>

@@ -157,6 +157,15 @@ def main():
     order = ["fuzz_ply", "fuzz_off", "fuzz_obj", "fuzz_gltf", "fuzz_glb"]
     corpora["fuzz_gz"] = {f"{t[5:]}_{name}": bytes([order.index(t)]) + gzip.compress(data, 9, mtime=0)
                           for t in order for name, data in list(loaders[t].items())[:1]}
+    # Hostile sizes: a header whose count the data cannot hold, and gzip'd headers followed by
+    # 2 MiB of zeros (past the 1 MiB head, so the header's content bound decides).
+    lie = ply("binary_little_endian").replace(b"element vertex 8", b"element vertex 1000000000")
+    corpora["fuzz_ply"]["lying_count"] = lie
+    zeros = bytes(2 << 20)
+    corpora["fuzz_gz"]["ply_header_then_zeros"] = bytes([0]) + gzip.compress(
+        ply("binary_little_endian").split(b"end_header\n")[0] + b"end_header\n" + zeros, 9, mtime=0)
+    corpora["fuzz_gz"]["off_header_then_zeros"] = bytes([1]) + gzip.compress(
+        b"OFF\n8 6 0\n" + zeros, 9, mtime=0)
     corpora["fuzz_scene_build"] = scene_build_seeds()
     for target, seeds in corpora.items():
         folder = ROOT / target
