@@ -7,6 +7,7 @@ add_library(kdpack_support STATIC
   src/content.cpp
   src/gzip.cpp
   src/mesh_io.cpp
+  src/output_files.cpp
   src/assimp_import.cpp
   src/off_reader.cpp
   src/ply_reader.cpp
@@ -32,8 +33,10 @@ if(KDPACK_WITH_EMBREE)
 endif()
 
 # kdpack-views: depth-shaded PNGs of the camera table's views, to check them by eye.
+find_package(cxxopts CONFIG REQUIRED)
 find_path(KDPACK_STB_INCLUDE_DIR stb/stb_image_write.h REQUIRED)
 find_library(KDPACK_STB_LIBRARY stb REQUIRED) # libstb-dev: the library holds the implementations
 add_executable(kdpack-views tools/kdpack_views.cpp)
 target_include_directories(kdpack-views PRIVATE ${KDPACK_STB_INCLUDE_DIR})
-target_link_libraries(kdpack-views PRIVATE kdpack_support ${KDPACK_STB_LIBRARY} kdpack_warnings)
+target_link_libraries(kdpack-views PRIVATE kdpack_support cxxopts::cxxopts ${KDPACK_STB_LIBRARY}
+                      kdpack_warnings)
