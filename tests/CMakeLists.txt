@@ -20,6 +20,20 @@ function(kdpack_add_test name)
                        ENVIRONMENT "KDPACK_SCENES_DIR=${KDPACK_SCENES_DIR}")
 endfunction()
 
+# kdpack_add_cli_test(<name> EXIT <status> MATCH <regex> [NO_MATCH <regex>] [ABSENT <path>]
+#                     [LABELS ...] COMMAND <tool> [<argument>...])
+# One command line of a tool, run by cli_test.cmake in its own folder (relative paths land in
+# ${CMAKE_CURRENT_BINARY_DIR}/<name>): exit status, output, and a path it must not create.
+function(kdpack_add_cli_test name)
+  cmake_parse_arguments(T "" "EXIT;MATCH;NO_MATCH;ABSENT" "LABELS;COMMAND" ${ARGN})
+  add_test(NAME ${name}
+           COMMAND ${CMAKE_COMMAND} -DEXIT=${T_EXIT} "-DMATCH=${T_MATCH}" "-DNO_MATCH=${T_NO_MATCH}"
+                   "-DABSENT=${T_ABSENT}" -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}/${name}
+                   -P ${PROJECT_SOURCE_DIR}/tests/cli_test.cmake -- ${T_COMMAND})
+  set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}" TIMEOUT 60
+                       ENVIRONMENT "KDPACK_SCENES_DIR=${KDPACK_SCENES_DIR}")
+endfunction()
+
 foreach(area kernels simd accel reliability package examples support bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
