@@ -6,6 +6,8 @@
 
 #include <cxxopts.hpp>
 
+#include "kdpack_tools/output_files.hpp"
+
 namespace kdpack::bench {
 
 namespace {
@@ -72,6 +74,8 @@ std::optional<Options> parse_options(int argc, char** argv) {
     } else {
         o.workloads = all_workloads();
     }
+    require(parsed.count("scene") == 0 || !o.scene.empty(),
+            "--scene: empty path (leave it out for the built-in scene)");
     if (parsed.count("camera") != 0) o.camera = parsed["camera"].as<std::string>();
     require(o.width >= 1 && o.width <= 16384, "--width must lie in [1, 16384]");
     require(o.height >= 1 && o.height <= 16384, "--height must lie in [1, 16384]");
@@ -80,6 +84,9 @@ std::optional<Options> parse_options(int argc, char** argv) {
     require(o.build_reps >= 1 && o.build_reps <= 100, "--build-reps must lie in [1, 100]");
     require(o.tile >= 16 && o.tile <= 65536 && o.tile % 16 == 0,
             "--tile must be a multiple of 16 in [16, 65536]");
+    // Before the run, not after its minutes of work.
+    if (parsed.count("json") != 0) tools::require_writable_file(o.json, "--json");
+    if (parsed.count("png") != 0) tools::require_writable_file(o.png, "--png");
     return o;
 }
 

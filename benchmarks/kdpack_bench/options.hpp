@@ -31,7 +31,8 @@ inline const std::vector<std::string>& all_workloads() {
 }
 
 /// Parses argv. Returns nullopt after printing the help text (--help). Throws
-/// std::invalid_argument with a message naming the option for anything out of range.
+/// std::invalid_argument with a message naming the option for anything out of range, an
+/// empty --scene, or a --json or --png file that cannot be written.
 std::optional<Options> parse_options(int argc, char** argv);
 
 } // namespace kdpack::bench

@@ -60,12 +60,6 @@ RenderJob make_job(const RenderOptions& options, const tools::Mesh& mesh) {
     return job;
 }
 
-std::filesystem::path with_suffix(const std::filesystem::path& path, const char* suffix) {
-    std::filesystem::path out = path;
-    out.replace_filename(path.stem().string() + suffix + path.extension().string());
-    return out;
-}
-
 void render_steps(const Scene& scene, const RenderJob& job, const std::filesystem::path& out) {
     StepSummary summary;
     write_png(out, render_step_heat_map(scene, job, summary));

@@ -8,6 +8,7 @@
 #include "kdpack/error.hpp"
 #include "kdpack/kd_tree.hpp"
 #include "kdpack_tools/camera.hpp"
+#include "kdpack_tools/output_files.hpp"
 
 namespace kdpack::render {
 
@@ -90,7 +91,12 @@ std::optional<RenderOptions> parse_options(int argc, char** argv) {
         throw std::invalid_argument("unexpected argument '" + result.unmatched().front() + "'");
 
     RenderOptions options;
-    if (result.count("scene") != 0) options.scene = result["scene"].as<std::string>();
+    if (result.count("scene") != 0) {
+        options.scene = result["scene"].as<std::string>();
+        if (options.scene.empty())
+            throw std::invalid_argument("--scene: empty path (leave it out for the built-in "
+                                        "scene)");
+    }
     options.output = result["output"].as<std::string>();
     options.width = positive(result, "width", 16384);
     options.height = positive(result, "height", 16384);
@@ -118,7 +124,19 @@ std::optional<RenderOptions> parse_options(int argc, char** argv) {
     if (options.kind == ImageKind::steps && options.backend == BackendKind::embree)
         throw std::invalid_argument("--debug steps counts kdpack's kd-tree steps: use "
                                     "--backend kdpack");
+    // Before the scene is loaded and rendered, not after.
+    tools::require_writable_file(options.output, "--output");
+    if (options.diff) {
+        tools::require_writable_file(with_suffix(options.output, "-embree"), "--output");
+        tools::require_writable_file(with_suffix(options.output, "-diff"), "--output");
+    }
     return options;
+}
+
+std::filesystem::path with_suffix(const std::filesystem::path& path, const char* suffix) {
+    std::filesystem::path out = path;
+    out.replace_filename(path.stem().string() + suffix + path.extension().string());
+    return out;
 }
 
 } // namespace kdpack::render

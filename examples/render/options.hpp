@@ -33,7 +33,11 @@ struct RenderOptions {
 };
 
 /// Parses argv. Returns nullopt after printing --help; throws std::invalid_argument with a
-/// message for the user on a bad option.
+/// message for the user on a bad option, an empty --scene, or an output that cannot be
+/// written (with --diff, also the two files named after it).
 std::optional<RenderOptions> parse_options(int argc, char** argv);
+
+/// `path` with `suffix` before its extension: the --diff outputs ("out-embree.png").
+std::filesystem::path with_suffix(const std::filesystem::path& path, const char* suffix);
 
 } // namespace kdpack::render

@@ -11,6 +11,22 @@ if(KDPACK_BUILD_BENCHMARKS AND KDPACK_WITH_EMBREE AND KDPACK_WITH_TOOLS)
                    $<TARGET_FILE:kdpack-bench> ${CMAKE_CURRENT_BINARY_DIR}/bench_smoke)
   set_tests_properties(bench_smoke PROPERTIES LABELS "bench" TIMEOUT 300 SKIP_RETURN_CODE 77
                        ENVIRONMENT "KDPACK_SCENES_DIR=${KDPACK_SCENES_DIR}")
+
+  # Output files that cannot be written and an empty --scene are errors (status 2) before the
+  # scene is made; a file below a file cannot be created (ENOTDIR), whoever runs the test.
+  set(bench $<TARGET_FILE:kdpack-bench>)
+  set(unwritable ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt)
+  kdpack_add_cli_test(bench_help EXIT 0 MATCH "Usage:.*--json" LABELS "bench;fast"
+                      COMMAND ${bench} --help)
+  foreach(option json png)
+    kdpack_add_cli_test(bench_unwritable_${option} EXIT 2
+                        MATCH "--${option}: cannot write .*Not a directory"
+                        NO_MATCH "scene: (generating|loading)" LABELS "bench;fast"
+                        COMMAND ${bench} --${option} ${unwritable}/out.${option})
+  endforeach()
+  kdpack_add_cli_test(bench_empty_scene EXIT 2 MATCH "--scene: empty path"
+                      NO_MATCH "scene: (generating|loading)" LABELS "bench;fast"
+                      COMMAND ${bench} --scene=)
 endif()
 
 # The kd-tree micro-benchmarks validate before they time; run the small ones once so that a

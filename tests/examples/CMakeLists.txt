@@ -37,4 +37,14 @@ if(KDPACK_BUILD_EXAMPLES AND KDPACK_WITH_TOOLS AND KDPACK_WITH_EMBREE)
   endif()
   set_tests_properties(example_render_steps PROPERTIES LABELS "examples" TIMEOUT 60
                        PASS_REGULAR_EXPRESSION "${steps_expected}")
+  # An output that cannot be written (below a file: ENOTDIR) and an empty --scene are errors
+  # (status 2) before the scene is loaded.
+  kdpack_add_cli_test(example_render_unwritable_output EXIT 2
+                      MATCH "--output: cannot write .*Not a directory" NO_MATCH "scene: .*loaded"
+                      LABELS "examples"
+                      COMMAND $<TARGET_FILE:kdpack-render> ${render_args}
+                              -o ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt/blocks.png)
+  kdpack_add_cli_test(example_render_empty_scene EXIT 2 MATCH "--scene: empty path"
+                      NO_MATCH "scene: .*loaded" LABELS "examples"
+                      COMMAND $<TARGET_FILE:kdpack-render> --scene= --no-progress)
 endif()
