@@ -11,7 +11,8 @@ enum class ErrorCode {
     invalid_argument, ///< a caller-supplied value is out of its documented domain
     invalid_mesh,     ///< indices out of range, index count not a multiple of 3, ...
     unsupported_isa,  ///< KDPACK_ISA or a forced ISA names one this CPU/OS cannot run
-    out_of_memory,    ///< a build was predicted to exceed available memory
+    out_of_memory,    ///< a build was predicted to exceed available memory; a mesh file's
+                      ///< content exceeded LoadOptions::max_bytes or its allocation failed
     io,               ///< a file could not be read or parsed
 };
 
