@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <string>
 
@@ -45,9 +46,21 @@ std::size_t cgroup_limit() {
     }
 }
 
-std::string megabytes(std::size_t bytes) {
+/// `bytes` in the decimal unit that keeps one decimal meaningful: "1 B", "3.2 KB", "1.5 MB",
+/// "2.1 GB" (a fixed MB printed a one-byte limit as "0.0 MB").
+std::string readable_bytes(std::size_t bytes) {
+    constexpr const char* kUnits[] = {"B", "KB", "MB", "GB", "TB", "PB", "EB"};
+    double value = static_cast<double>(bytes);
+    std::size_t unit = 0;
+    while (value >= 999.95 && unit + 1 < std::size(kUnits)) { // 999.95 KB prints as 1.0 MB
+        value /= 1000.0;
+        ++unit;
+    }
     char text[32];
-    std::snprintf(text, sizeof text, "%.1f MB", static_cast<double>(bytes) / 1e6);
+    if (unit == 0)
+        std::snprintf(text, sizeof text, "%zu B", bytes);
+    else
+        std::snprintf(text, sizeof text, "%.1f %s", value, kUnits[unit]);
     return text;
 }
 
@@ -76,7 +89,7 @@ void require_build_memory(std::size_t triangles, const KdBuildOptions& options) 
     if (estimate <= limit) return;
     throw Error(ErrorCode::out_of_memory,
                 "kd-tree build of " + std::to_string(triangles) + " triangles needs about " +
-                    megabytes(estimate) + ", more than the " + megabytes(limit) + " " +
+                    readable_bytes(estimate) + ", more than the " + readable_bytes(limit) + " " +
                     (options.max_memory_bytes != 0
                          ? "of KdBuildOptions::max_memory_bytes"
                          : "this machine gives (physical memory and resource limits)"));

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <utility>
 
 #include "kdpack/error.hpp"
 #include "kdpack/kd_tree.hpp"
@@ -74,21 +75,60 @@ TEST(MemoryLimit, ABuildOverMaxMemoryBytesIsAClearErrorAndOneUnderItBuilds) {
     EXPECT_GT(tree.report().references, 0u);
 }
 
+/// A mesh of `triangles` whose index buffer is an anonymous mapping that is never touched (the
+/// memory checks refuse it before reading a byte), so the test itself needs no memory.
+class UntouchedMesh {
+  public:
+    explicit UntouchedMesh(std::size_t triangles) : bytes_(3 * triangles * sizeof(std::uint32_t)) {
+        indices_ =
+            mmap(nullptr, bytes_, PROT_READ, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+        EXPECT_NE(indices_, MAP_FAILED);
+    }
+    ~UntouchedMesh() { munmap(indices_, bytes_); }
+    UntouchedMesh(const UntouchedMesh&) = delete;
+    UntouchedMesh& operator=(const UntouchedMesh&) = delete;
+    MeshView view() const {
+        return {positions_, std::span(static_cast<const std::uint32_t*>(indices_),
+                                      bytes_ / sizeof(std::uint32_t))};
+    }
+
+  private:
+    std::size_t bytes_;
+    void* indices_;
+    const float positions_[3] = {0, 0, 0};
+};
+
+TEST(MemoryLimit, SizesArePrintedInAUnitThatFits) {
+    // The message used to print every size in MB: a one-byte limit read "0.0 MB".
+    const tools::Mesh mesh = tools::make_random_soup(5000, 11); // estimate 7,680,000 bytes
+    for (const auto& [limit, text] : {std::pair<std::size_t, const char*>{1, "1 B"},
+                                      {999, "999 B"},
+                                      {3200, "3.2 KB"},
+                                      {999'960, "1.0 MB"},
+                                      {1'500'000, "1.5 MB"}}) {
+        KdBuildOptions options;
+        options.max_memory_bytes = limit;
+        const std::string message =
+            out_of_memory_message([&] { KdTree::build(mesh.view(), options); });
+        EXPECT_NE(message.find("needs about 7.7 MB, more than the " + std::string(text) + " of"),
+                  std::string::npos)
+            << message;
+    }
+    const std::size_t triangles = 2'100'000'000 / kd_build_peak_bytes_estimate(1) + 1;
+    const UntouchedMesh big(triangles);
+    KdBuildOptions options;
+    options.max_memory_bytes = 1;
+    const std::string message = out_of_memory_message([&] { KdTree::build(big.view(), options); });
+    EXPECT_NE(message.find("needs about 2.1 GB, more than the 1 B of"), std::string::npos)
+        << message;
+}
+
 TEST(MemoryLimit, AMeshLargerThanTheMachineIsRefusedBeforeAnyAllocation) {
-    // Enough triangles for the estimate to exceed the machine, as an index buffer in an
-    // anonymous mapping that is never touched (so the test itself needs no memory): the
-    // error must come before the builder reads, copies or allocates anything.
-    const std::size_t triangles = kd_machine_memory_bytes() / kd_build_peak_bytes_estimate(1) + 1;
-    const std::size_t bytes = 3 * triangles * sizeof(std::uint32_t);
-    void* indices =
-        mmap(nullptr, bytes, PROT_READ, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
-    ASSERT_NE(indices, MAP_FAILED);
-    const float positions[3] = {0, 0, 0};
-    const MeshView mesh{positions,
-                        std::span(static_cast<const std::uint32_t*>(indices), 3 * triangles)};
-    const std::string message = out_of_memory_message([&] { Scene scene(mesh); });
+    // Enough triangles for the estimate to exceed the machine: the error must come before the
+    // builder reads, copies or allocates anything.
+    const UntouchedMesh mesh(kd_machine_memory_bytes() / kd_build_peak_bytes_estimate(1) + 1);
+    const std::string message = out_of_memory_message([&] { Scene scene(mesh.view()); });
     EXPECT_NE(message.find("this machine gives"), std::string::npos) << message;
-    munmap(indices, bytes);
 }
 
 } // namespace
