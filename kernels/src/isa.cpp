@@ -57,6 +57,21 @@ const CpuFeatures& features() {
     return f;
 }
 
+bool is_isa(Isa isa) {
+    const int value = static_cast<int>(isa);
+    return value >= static_cast<int>(Isa::scalar) && value <= static_cast<int>(Isa::avx512);
+}
+
+/// "scalar, sse4, avx2, avx512", or only those this machine runs.
+std::string isa_names(bool supported_only) {
+    std::string names;
+    for (Isa isa : kAllIsas) {
+        if (supported_only && !isa_supported(isa)) continue;
+        names += (names.empty() ? "" : ", ") + std::string(isa_name(isa));
+    }
+    return names;
+}
+
 } // namespace
 
 std::string_view isa_name(Isa isa) noexcept {
@@ -118,19 +133,31 @@ Isa best_isa() noexcept {
 }
 
 void require_isa(Isa isa) {
+    // A value cast from an integer outside the enum is no ISA at all, not an unsupported one.
+    if (!is_isa(isa))
+        throw Error(ErrorCode::invalid_argument,
+                    "ISA value " + std::to_string(static_cast<int>(isa)) + " (not a kdpack::Isa)");
     if (!isa_supported(isa))
-        throw Error(ErrorCode::unsupported_isa,
-                    "ISA '" + std::string(isa_name(isa)) + "' is not supported by this CPU/OS");
+        throw Error(ErrorCode::unsupported_isa, "ISA '" + std::string(isa_name(isa)) +
+                                                    "' is not supported by this CPU/OS (it runs " +
+                                                    isa_names(true) + ")");
 }
 
 Isa selected_isa() {
     const char* env = std::getenv("KDPACK_ISA");
     if (env == nullptr || *env == '\0') return best_isa();
+    // The message names the variable: the caller may never have heard of it.
+    const std::string setting = "KDPACK_ISA=" + std::string(env).substr(0, 64);
     const std::optional<Isa> isa = parse_isa(env);
     if (!isa)
         throw Error(ErrorCode::unsupported_isa,
-                    "KDPACK_ISA='" + std::string(env) + "' is not one of scalar|sse4|avx2|avx512");
-    require_isa(*isa);
+                    setting + " is not an ISA; accepted values: " + isa_names(false) +
+                        " (or unset: the best this machine runs)");
+    if (!isa_supported(*isa))
+        throw Error(ErrorCode::unsupported_isa, setting +
+                                                    " names an ISA this CPU/OS cannot run; "
+                                                    "accepted here: " +
+                                                    isa_names(true));
     return *isa;
 }
 

@@ -223,9 +223,17 @@ TEST(Scene, IsaIsSelectedForcedOrAClearError) {
         EXPECT_EQ(
             error_code_of([&] { const Scene scene(square.positions, square.indices); }, &message),
             ErrorCode::unsupported_isa);
-        EXPECT_NE(message.find("mmx"), std::string::npos) << message;
+        EXPECT_NE(message.find("KDPACK_ISA=mmx"), std::string::npos) << message;
     }
     EXPECT_EQ(Scene(square.positions, square.indices).isa(), selected_isa());
+    // An integer cast to Isa outside the enum is a bad argument, named as such.
+    SceneOptions cast;
+    cast.isa = static_cast<Isa>(7);
+    std::string message;
+    EXPECT_EQ(
+        error_code_of([&] { const Scene scene(square.positions, square.indices, cast); }, &message),
+        ErrorCode::invalid_argument);
+    EXPECT_NE(message.find("ISA value 7 (not a kdpack::Isa)"), std::string::npos) << message;
 }
 
 TEST(Scene, BadRaysInPacketsMissAndLeaveTheirLanesAlone) {
