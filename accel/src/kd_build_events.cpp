@@ -24,6 +24,7 @@
 #include <tbb/task_arena.h>
 
 #include "kd_build_tree.hpp"
+#include "kdpack/parallel.hpp"
 
 namespace kdpack::detail {
 namespace {
@@ -437,7 +438,8 @@ KdBuildTree build_kd_tree(const KdBuildInput& input, const Box3& bounds,
     const int depth_limit = kd_depth_limit(input.mesh_tri.size(), options);
     const Builder builder(input, options, depth_limit);
     if (options.threads == 1) return builder.build(root_task(input, bounds, false), false);
-    const int threads = options.threads > 0 ? options.threads : tbb::task_arena::automatic;
+    const int threads =
+        options.threads > 0 ? arena_threads(options.threads) : tbb::task_arena::automatic;
     tbb::task_arena arena(threads);
     return arena.execute([&] { return builder.build(root_task(input, bounds, true), true); });
 }

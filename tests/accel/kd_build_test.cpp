@@ -179,6 +179,21 @@ TEST(KdBuild, DeterministicAcrossThreadCounts) {
     EXPECT_TRUE(same_tree(reference, KdTree::build(mesh.view(), serial)));
 }
 
+TEST(KdBuild, MoreThreadsThanTbbAllowsBuildSilentlyTheSameTree) {
+    // 1000 threads on a machine with a few: the arena is capped at what TBB allows, so TBB
+    // prints no warning (the library must not print), and the tree is the 2-thread one.
+    const TestMesh mesh = test::random_soup(20000, 7);
+    KdBuildOptions two;
+    two.threads = 2; // the first arena of the process sets TBB's worker limit
+    const KdTree reference = KdTree::build(mesh.view(), two);
+    KdBuildOptions many;
+    many.threads = 1000;
+    testing::internal::CaptureStderr();
+    const KdTree tree = KdTree::build(mesh.view(), many);
+    EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+    EXPECT_TRUE(same_tree(reference, tree));
+}
+
 TEST(KdBuild, OptionsChangeTheTree) {
     const TestMesh mesh = test::random_soup(3000, 11);
     const KdTree standard = KdTree::build(mesh.view());

@@ -62,6 +62,26 @@ TEST(ParallelForTiles, TwoThreadsRunInAnArenaOfTwo) {
     EXPECT_EQ(max_concurrency.load(), 2);
 }
 
+TEST(ParallelForTiles, MoreThreadsThanTbbAllowsRunSilentlyInTheAllowedArena) {
+    parallel_for_tiles(64, 1, 2, [](std::size_t, std::size_t) {}); // TBB's worker limit is set
+    const int allowed = arena_threads(1000);
+    EXPECT_GE(allowed, 1);
+    EXPECT_LE(allowed, 1000);
+    std::atomic<int> max_concurrency{0};
+    std::vector<std::atomic<int>> seen(1000);
+    testing::internal::CaptureStderr();
+    parallel_for_tiles(1000, 1, 1000, [&](std::size_t b, std::size_t) {
+        ++seen[b];
+        int now = tbb::this_task_arena::max_concurrency(), was = max_concurrency.load();
+        while (now > was && !max_concurrency.compare_exchange_weak(was, now)) {
+        }
+    });
+    EXPECT_EQ(testing::internal::GetCapturedStderr(), ""); // TBB would warn for 1000
+    EXPECT_EQ(max_concurrency.load(), allowed);
+    for (std::size_t i = 0; i < seen.size(); ++i)
+        ASSERT_EQ(seen[i].load(), 1) << i;
+}
+
 TEST(ParallelForTiles, BodyExceptionsPropagateAndBadArgumentsThrow) {
     for (const int threads : {1, 2}) {
         EXPECT_THROW(parallel_for_tiles(100, 10, threads,

@@ -44,7 +44,9 @@ struct KdBuildOptions {
     /// that section. Must be >= 1; +infinity turns it off.
     float max_references_per_triangle = 32.0f;
     /// Worker threads: 0 = all the TBB scheduler offers, 1 = the serial path (no TBB tasks),
-    /// n = at most n. The tree is bit-identical for every value.
+    /// n = at most n, and at most arena_threads(n) (parallel.hpp): the hardware threads,
+    /// unless a tbb::global_control allows more. A larger arena would get no more threads and
+    /// make TBB print a warning. The tree is bit-identical for every value.
     int threads = 0;
     /// Memory the build may use, in bytes. A build whose predicted peak
     /// (kd_build_peak_bytes_estimate) is larger throws kdpack::Error (out_of_memory) before it

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 #include <tbb/task_arena.h>
@@ -15,19 +16,27 @@
 
 namespace kdpack {
 
+/// `threads` capped at the parallelism TBB allows this process: the value of
+/// tbb::global_control::max_allowed_parallelism, which is the hardware threads (of the
+/// process's affinity mask) unless the application sets a global_control. A larger arena
+/// gets no more threads, and TBB prints a warning on stderr for it; kdpack never prints.
+inline int arena_threads(int threads) {
+    const std::size_t allowed =
+        tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
+    return static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(threads), allowed));
+}
+
 /// Calls body(begin, end) for the tiles [0, tile), [tile, 2 tile), ... covering [0, count)
 /// (the last one may be shorter), each exactly once.
 ///
 /// Contract:
 /// - threads == 1: the tiles run inline on the calling thread, in increasing order.
-/// - threads > 1: the tiles run in a fresh tbb::task_arena of `threads` threads (the caller
-///   takes part) with tbb::simple_partitioner over tile indices, so every task is exactly one
-///   tile and idle threads steal whole tiles; the tiling never depends on the engine or on
-///   timing, only which thread runs which tile does. Tiles may run concurrently and in any
-///   order: the body must only write what its range owns. Creating the arena costs tens of
-///   microseconds; call this once per batch of work, not per tile. More threads than TBB's
-///   global worker limit (hardware threads by default) are capped by TBB, which then prints
-///   a warning on stderr.
+/// - threads > 1: the tiles run in a fresh tbb::task_arena of arena_threads(threads) threads
+///   (the caller takes part) with tbb::simple_partitioner over tile indices, so every task is
+///   exactly one tile and idle threads steal whole tiles; the tiling never depends on the
+///   engine or on timing, only which thread runs which tile does. Tiles may run concurrently
+///   and in any order: the body must only write what its range owns. Creating the arena
+///   costs tens of microseconds; call this once per batch of work, not per tile.
 /// - Per-thread state (MXCSR for FTZ/DAZ, scratch buffers) is the body's business: it may
 ///   call tbb::this_task_arena::current_thread_index() to pick a per-thread slot.
 /// - An exception thrown by the body cancels the remaining tiles and is rethrown here.
@@ -46,7 +55,7 @@ void parallel_for_tiles(std::size_t count, std::size_t tile, int threads, Body&&
             run_tile(t);
         return;
     }
-    tbb::task_arena arena(threads);
+    tbb::task_arena arena(arena_threads(threads));
     arena.execute([&] {
         tbb::parallel_for(
             tbb::blocked_range<std::size_t>(0, tiles, 1),
