@@ -51,7 +51,7 @@ TEST(ParallelForTiles, OneThreadRunsInlineInOrder) {
     EXPECT_EQ(begins, (std::vector<std::size_t>{0, 10, 20, 30, 40, 50, 60, 70, 80, 90}));
 }
 
-TEST(ParallelForTiles, TwoThreadsRunInAnArenaOfTwo) {
+TEST(ParallelForTiles, TwoThreadsRunInAnArenaOfArenaThreads) {
     std::atomic<int> max_concurrency{0};
     parallel_for_tiles(64, 1, 2, [&](std::size_t, std::size_t) {
         int seen = max_concurrency.load();
@@ -59,7 +59,7 @@ TEST(ParallelForTiles, TwoThreadsRunInAnArenaOfTwo) {
         while (now > seen && !max_concurrency.compare_exchange_weak(seen, now)) {
         }
     });
-    EXPECT_EQ(max_concurrency.load(), 2);
+    EXPECT_EQ(max_concurrency.load(), arena_threads(2)); // 2 with two hardware threads
 }
 
 TEST(ParallelForTiles, MoreThreadsThanTbbAllowsRunSilentlyInTheAllowedArena) {
