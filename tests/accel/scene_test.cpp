@@ -1,6 +1,7 @@
 // The Scene's contract at its boundary: what it copies, how it reports bad meshes (errors vs
 // skipped and counted triangles, SceneOptions::strict), empty scenes, ISA choice (forced by
-// option or KDPACK_ISA, clear errors), bad rays in packets, and concurrent queries.
+// option or KDPACK_ISA, clear errors), bad rays in packets, concurrent queries and builds.
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -308,6 +309,47 @@ TEST(Scene, ConcurrentQueriesGiveTheSerialResults) {
     }
     EXPECT_EQ(differences, 0u);
     EXPECT_GT(hits, rays.size() / 20);
+}
+
+/// Threads that each build their own Scene and all query a shared one, single rays and
+/// occlusion streams (the per-thread stream scratch serves both kinds): builds share no state
+/// and queries give the serial answers. The builds are serial (build.threads = 1): `make tsan`
+/// checks this test for races, and TSan cannot see the synchronisation inside Debian's
+/// uninstrumented TBB.
+TEST(Scene, ConcurrentBuildsAndOcclusionQueriesGiveTheSerialResults) {
+    const test::TestMesh mesh = test::random_soup(3000, 53);
+    SceneOptions serial;
+    serial.build.threads = 1;
+    const Scene shared(mesh.view(), serial);
+    const std::vector<Ray> rays = test::random_rays(shared.bounds(), 5000, 54);
+    std::vector<std::uint8_t> expected(rays.size());
+    shared.occluded(rays, expected);
+    constexpr int kThreads = 3;
+    std::vector<std::uint8_t> occluded[kThreads];
+    std::size_t nodes[kThreads] = {};
+    std::size_t differences[kThreads] = {};
+    std::vector<std::thread> threads;
+    for (int t = 0; t < kThreads; ++t)
+        threads.emplace_back([&, t] {
+            const Scene own(mesh.view(), serial);
+            nodes[t] = own.report().nodes;
+            occluded[t].resize(rays.size());
+            shared.occluded(rays, occluded[t]);
+            for (const Ray& ray : rays) {
+                Ray a = ray, b = ray;
+                Hit from_own, from_shared;
+                differences[t] += own.intersect(a, from_own) != shared.intersect(b, from_shared) ||
+                                  from_own.t != from_shared.t || from_own.prim != from_shared.prim;
+            }
+        });
+    for (std::thread& thread : threads)
+        thread.join();
+    for (int t = 0; t < kThreads; ++t) {
+        EXPECT_EQ(occluded[t], expected) << "thread " << t;
+        EXPECT_EQ(nodes[t], shared.report().nodes) << "thread " << t;
+        EXPECT_EQ(differences[t], 0u) << "thread " << t;
+    }
+    EXPECT_GT(std::count(expected.begin(), expected.end(), 1), 100);
 }
 
 } // namespace
