@@ -3,6 +3,7 @@
 #   make test    build Release and run the whole ctest suite
 # Reliability targets (docs/robustness.md, "Sanitizers, static analysis and fuzzing"):
 #   make sanitize  build with ASan + UBSan in build-asan and run the sanitizer test subset
+#   make tsan      build the concurrency tests with ThreadSanitizer in build-tsan and run them
 #   make lint      clang-tidy (.clang-tidy) on the library and support sources; fails on any finding
 #   make fuzz      build the libFuzzer targets (clang) in build-fuzz and run each FUZZ_SECONDS
 #   make fuzz-smoke  the same build, each target only replays its committed seed corpus
@@ -10,7 +11,7 @@ BUILD ?= build
 JOBS ?= 2
 CMAKE_FLAGS ?=
 
-.PHONY: deps configure build test bench clean sanitize lint fuzz-build fuzz fuzz-smoke
+.PHONY: deps configure build test bench clean sanitize tsan lint fuzz-build fuzz fuzz-smoke
 
 deps:
 	bash cmake/install-deps.sh
@@ -47,6 +48,28 @@ sanitize: deps
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/fuzz/lsan.supp \
 	  ctest --test-dir $(ASAN_BUILD) --output-on-failure -j$(JOBS) -LE slow -E '$(SANITIZE_EXCLUDE)'
+
+# ThreadSanitizer build (its own directory, no benchmarks or examples) of the tests labelled
+# `concurrency` only (ctest -L concurrency names them; each test is its own target). Debian's
+# libtbb is not built with -fsanitize=thread, so TSan cannot see the synchronisation inside
+# it: run over TBB's workers it reported hundreds of accesses that TBB orders, in kdpack's
+# builder frames and on reused stack memory, which no suppression can single out. The tests
+# therefore run pinned to one CPU: TBB sizes its arenas by the affinity mask (arena_threads
+# caps kdpack's), so it starts no workers, and TSan checks the std::threads the tests start
+# (one Scene queried from several threads, Scenes built on several threads at once). The
+# TBB-parallel build is checked by its determinism tests and the ASan run instead.
+# From a clean build-tsan: 2 min 36 s wall (126 s user) on the 2-core VM at load average 3
+# (docs/robustness.md), so .ci/run runs it after `make sanitize`.
+TSAN_BUILD ?= build-tsan
+TSAN_FLAGS = -fsanitize=thread -fno-omit-frame-pointer
+
+tsan: deps
+	cmake -S . -B $(TSAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS=$(TSAN_FLAGS)" \
+	  -DKDPACK_BUILD_BENCHMARKS=OFF -DKDPACK_BUILD_EXAMPLES=OFF $(CMAKE_FLAGS)
+	cmake --build $(TSAN_BUILD) -j$(JOBS) --target \
+	  $$(ctest --test-dir $(TSAN_BUILD) -N -L concurrency | sed -n 's/^ *Test *#[0-9]*: //p')
+	TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 \
+	  taskset -c 0 ctest --test-dir $(TSAN_BUILD) --output-on-failure -L concurrency
 
 # clang-tidy needs only a configured tree (compile_commands.json), not a build. The files are
 # the library's and the support library's sources; their headers are checked through them

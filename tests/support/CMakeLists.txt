@@ -16,7 +16,8 @@ if(KDPACK_WITH_EMBREE)
   kdpack_add_test(embree_scene_test SOURCES embree_scene_test.cpp LIBS kdpack::support
                   LABELS "support;fast")
 endif()
-kdpack_add_test(parallel_test SOURCES parallel_test.cpp LIBS kdpack::kdpack LABELS "support;fast")
+kdpack_add_test(parallel_test SOURCES parallel_test.cpp LIBS kdpack::kdpack
+                LABELS "support;fast;concurrency")
 kdpack_add_test(camera_workloads_test SOURCES camera_workloads_test.cpp LIBS kdpack::support
                 LABELS "support;fast")
 
