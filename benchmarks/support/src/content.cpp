@@ -1,6 +1,7 @@
 #include "content.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <system_error>
