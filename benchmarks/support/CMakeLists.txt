@@ -40,3 +40,8 @@ add_executable(kdpack-views tools/kdpack_views.cpp)
 target_include_directories(kdpack-views PRIVATE ${KDPACK_STB_INCLUDE_DIR})
 target_link_libraries(kdpack-views PRIVATE kdpack_support cxxopts::cxxopts ${KDPACK_STB_LIBRARY}
                       kdpack_warnings)
+# cxxopts parses with std::regex, whose libstdc++ 12 code GCC 12 reports as maybe-uninitialized
+# once built with -fsanitize=address (make sanitize): a false positive in the standard library.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_FLAGS MATCHES "-fsanitize=address")
+  target_compile_options(kdpack-views PRIVATE -Wno-maybe-uninitialized)
+endif()

@@ -4,7 +4,7 @@
 // limit, where one is set, binds only the child).
 #include <gtest/gtest.h>
 
-#include <regex>
+#include <cctype>
 #include <string>
 
 #include "child_process.hpp"
@@ -56,16 +56,18 @@ class MeshIoLimits : public ::testing::Test {
         return path;
     }
 
-    /// Loads `path` in a child and expects the error `expected` (a regex of "<code> <message>")
-    /// with at most `budget` bytes of peak memory above what this process has resident now.
-    static void expect_bounded_error(const fs::path& path, const std::string& expected,
-                                     std::size_t budget, const LoadOptions& options = {}) {
+    /// Loads `path` in a child and expects an error of `code` ("io", "out_of_memory") whose
+    /// message contains the path and `fragment`, with at most `budget` bytes of peak memory
+    /// above what this process has resident now.
+    static void expect_bounded_error(const fs::path& path, const std::string& code,
+                                     const std::string& fragment, std::size_t budget,
+                                     const LoadOptions& options = {}) {
         const std::size_t before_kib = test::status_kib("VmRSS");
         const test::ChildResult child =
             test::run_in_child([&] { return load_error(path, options); });
         ASSERT_TRUE(child.exited_cleanly) << path << ": " << child.output;
-        EXPECT_TRUE(std::regex_search(child.output, std::regex(expected)))
-            << path << ": " << child.output;
+        EXPECT_TRUE(child.output.starts_with(code + " ")) << path << ": " << child.output;
+        EXPECT_NE(child.output.find(fragment), std::string::npos) << path << ": " << child.output;
         EXPECT_NE(child.output.find(path.string()), std::string::npos) << child.output;
         EXPECT_LT(child.max_rss_kib, before_kib + budget / 1024)
             << path << ": peak " << child.max_rss_kib << " KiB, " << before_kib
@@ -86,7 +88,7 @@ TEST_F(MeshIoLimits, TheBombBuilderMakesAStreamThatLoads) {
 /// used to be inflated whole first: 3.1 GB and 25 s before "not a PLY file").
 TEST_F(MeshIoLimits, AGzipBombIsRejectedByItsFirstMegabyte) {
     for (const char* ext : {".ply", ".off", ".obj", ".gltf", ".glb"})
-        expect_bounded_error(write(std::string("bomb") + ext + ".gz", zero_bomb()), "^io ",
+        expect_bounded_error(write(std::string("bomb") + ext + ".gz", zero_bomb()), "io", "",
                              32 * kMiB);
 }
 
@@ -98,7 +100,7 @@ TEST_F(MeshIoLimits, ABombBehindASoundHeaderStopsWhereTheHeaderEnds) {
           std::pair{"bomb.off.gz", std::string("OFF\n8 6 12\n")}}) {
         Bytes gz = test::gzip_bytes(test::bytes_of(header));
         gz.insert(gz.end(), zero_bomb().begin(), zero_bomb().end()); // a second gzip member
-        expect_bounded_error(write(name, gz), "^io .*bytes its header allows", 32 * kMiB);
+        expect_bounded_error(write(name, gz), "io", "bytes its header allows", 32 * kMiB);
     }
 }
 
@@ -111,13 +113,13 @@ TEST_F(MeshIoLimits, ContentOverMaxBytesIsOutOfMemoryBeforeItIsRead) {
     LoadOptions options;
     options.max_bytes = 16 * kMiB;
     expect_bounded_error(write("bomb.obj.gz", test::gzip_repeated({}, lines, 1024)),
-                         "^out_of_memory .*16777216 bytes of LoadOptions::max_bytes", 64 * kMiB,
+                         "out_of_memory", "16777216 bytes of LoadOptions::max_bytes", 64 * kMiB,
                          options);
     // An uncompressed file over the limit is refused by its size, before it is read.
     Bytes big = test::cube_obj();
     for (int i = 0; i < 17; ++i)
         big.insert(big.end(), lines.begin(), lines.end());
-    expect_bounded_error(write("big.obj", big), "^out_of_memory .*LoadOptions::max_bytes", 8 * kMiB,
+    expect_bounded_error(write("big.obj", big), "out_of_memory", "LoadOptions::max_bytes", 8 * kMiB,
                          options);
 }
 
@@ -134,15 +136,15 @@ TEST_F(MeshIoLimits, CountsTheDataCannotHoldAreErrorsBeforeAllocating) {
     for (const char* format : {"binary_little_endian", "ascii"}) {
         Bytes tiny = ply(format, 1'000'000'000);
         tiny.resize(tiny.size() + 100, '0');
-        expect_bounded_error(write("lie.ply", tiny), "^io .*declares 1000000000 items", 8 * kMiB);
+        expect_bounded_error(write("lie.ply", tiny), "io", "declares 1000000000 items", 8 * kMiB);
         Bytes padded = ply(format, 10'000'000);
         padded.insert(padded.end(), ten_megabytes.begin(), ten_megabytes.end());
-        expect_bounded_error(write("lie.ply.gz", test::gzip_bytes(padded)),
-                             "^io .*declares 10000000 items", 24 * kMiB);
+        expect_bounded_error(write("lie.ply.gz", test::gzip_bytes(padded)), "io",
+                             "declares 10000000 items", 24 * kMiB);
     }
     Bytes off = test::bytes_of("OFF\n10000000 1 0\n");
     off.resize(off.size() + ten_megabytes.size(), ' ');
-    expect_bounded_error(write("lie.off", off), "^io .*declared counts exceed", 24 * kMiB);
+    expect_bounded_error(write("lie.off", off), "io", "declared counts exceed", 24 * kMiB);
 }
 
 /// Under a memory limit the loader's allocation fails; the error names the file and the size.
@@ -164,9 +166,11 @@ TEST_F(MeshIoLimits, AnAllocationThatFailsNamesTheFileAndTheBytes) {
         const test::ChildResult child =
             test::run_in_child([&] { return load_error(path); }, 16 * kMiB);
         ASSERT_TRUE(child.exited_cleanly) << name << ": " << child.output;
-        EXPECT_TRUE(
-            std::regex_search(child.output, std::regex("^out_of_memory .*out of memory: cannot "
-                                                       "allocate [0-9]+ bytes")))
+        const std::string asked = "out of memory: cannot allocate ";
+        const std::size_t at = child.output.find(asked);
+        EXPECT_TRUE(child.output.starts_with("out_of_memory ") && at != std::string::npos &&
+                    std::isdigit(static_cast<unsigned char>(child.output[at + asked.size()])) &&
+                    child.output.find(" bytes", at) != std::string::npos)
             << name << ": " << child.output;
         EXPECT_NE(child.output.find(path.string()), std::string::npos) << child.output;
         // Without the limit the same file loads.
