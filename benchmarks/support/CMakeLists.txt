@@ -4,8 +4,10 @@ find_package(assimp CONFIG REQUIRED)
 find_package(ZLIB REQUIRED)
 
 add_library(kdpack_support STATIC
+  src/content.cpp
   src/gzip.cpp
   src/mesh_io.cpp
+  src/output_files.cpp
   src/assimp_import.cpp
   src/off_reader.cpp
   src/ply_reader.cpp
@@ -16,7 +18,7 @@ add_library(kdpack_support STATIC
 add_library(kdpack::support ALIAS kdpack_support)
 target_include_directories(kdpack_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(kdpack_support PUBLIC kdpack::kdpack TBB::tbb PRIVATE assimp::assimp ZLIB::ZLIB
+target_link_libraries(kdpack_support PUBLIC kdpack::internal TBB::tbb PRIVATE assimp::assimp ZLIB::ZLIB
                       kdpack_warnings)
 # shared_scene() falls back to <source>/../shared/scenes/ply when KDPACK_SCENES_DIR is unset.
 set_source_files_properties(src/mesh_io.cpp PROPERTIES
@@ -31,8 +33,15 @@ if(KDPACK_WITH_EMBREE)
 endif()
 
 # kdpack-views: depth-shaded PNGs of the camera table's views, to check them by eye.
+find_package(cxxopts CONFIG REQUIRED)
 find_path(KDPACK_STB_INCLUDE_DIR stb/stb_image_write.h REQUIRED)
 find_library(KDPACK_STB_LIBRARY stb REQUIRED) # libstb-dev: the library holds the implementations
 add_executable(kdpack-views tools/kdpack_views.cpp)
 target_include_directories(kdpack-views PRIVATE ${KDPACK_STB_INCLUDE_DIR})
-target_link_libraries(kdpack-views PRIVATE kdpack_support ${KDPACK_STB_LIBRARY} kdpack_warnings)
+target_link_libraries(kdpack-views PRIVATE kdpack_support cxxopts::cxxopts ${KDPACK_STB_LIBRARY}
+                      kdpack_warnings)
+# cxxopts parses with std::regex, whose libstdc++ 12 code GCC 12 reports as maybe-uninitialized
+# once built with -fsanitize=address (make sanitize): a false positive in the standard library.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_FLAGS MATCHES "-fsanitize=address")
+  target_compile_options(kdpack-views PRIVATE -Wno-maybe-uninitialized)
+endif()

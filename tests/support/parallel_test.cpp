@@ -51,7 +51,7 @@ TEST(ParallelForTiles, OneThreadRunsInlineInOrder) {
     EXPECT_EQ(begins, (std::vector<std::size_t>{0, 10, 20, 30, 40, 50, 60, 70, 80, 90}));
 }
 
-TEST(ParallelForTiles, TwoThreadsRunInAnArenaOfTwo) {
+TEST(ParallelForTiles, TwoThreadsRunInAnArenaOfArenaThreads) {
     std::atomic<int> max_concurrency{0};
     parallel_for_tiles(64, 1, 2, [&](std::size_t, std::size_t) {
         int seen = max_concurrency.load();
@@ -59,7 +59,27 @@ TEST(ParallelForTiles, TwoThreadsRunInAnArenaOfTwo) {
         while (now > seen && !max_concurrency.compare_exchange_weak(seen, now)) {
         }
     });
-    EXPECT_EQ(max_concurrency.load(), 2);
+    EXPECT_EQ(max_concurrency.load(), arena_threads(2)); // 2 with two hardware threads
+}
+
+TEST(ParallelForTiles, MoreThreadsThanTbbAllowsRunSilentlyInTheAllowedArena) {
+    parallel_for_tiles(64, 1, 2, [](std::size_t, std::size_t) {}); // TBB's worker limit is set
+    const int allowed = arena_threads(1000);
+    EXPECT_GE(allowed, 1);
+    EXPECT_LE(allowed, 1000);
+    std::atomic<int> max_concurrency{0};
+    std::vector<std::atomic<int>> seen(1000);
+    testing::internal::CaptureStderr();
+    parallel_for_tiles(1000, 1, 1000, [&](std::size_t b, std::size_t) {
+        ++seen[b];
+        int now = tbb::this_task_arena::max_concurrency(), was = max_concurrency.load();
+        while (now > was && !max_concurrency.compare_exchange_weak(was, now)) {
+        }
+    });
+    EXPECT_EQ(testing::internal::GetCapturedStderr(), ""); // TBB would warn for 1000
+    EXPECT_EQ(max_concurrency.load(), allowed);
+    for (std::size_t i = 0; i < seen.size(); ++i)
+        ASSERT_EQ(seen[i].load(), 1) << i;
 }
 
 TEST(ParallelForTiles, BodyExceptionsPropagateAndBadArgumentsThrow) {

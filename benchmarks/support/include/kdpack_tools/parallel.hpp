@@ -11,23 +11,24 @@
 #include <algorithm>
 #include <cstddef>
 
+#include "arena_threads.hpp"
 #include "kdpack/error.hpp"
 
 namespace kdpack {
+
+using detail::arena_threads;
 
 /// Calls body(begin, end) for the tiles [0, tile), [tile, 2 tile), ... covering [0, count)
 /// (the last one may be shorter), each exactly once.
 ///
 /// Contract:
 /// - threads == 1: the tiles run inline on the calling thread, in increasing order.
-/// - threads > 1: the tiles run in a fresh tbb::task_arena of `threads` threads (the caller
-///   takes part) with tbb::simple_partitioner over tile indices, so every task is exactly one
-///   tile and idle threads steal whole tiles; the tiling never depends on the engine or on
-///   timing, only which thread runs which tile does. Tiles may run concurrently and in any
-///   order: the body must only write what its range owns. Creating the arena costs tens of
-///   microseconds; call this once per batch of work, not per tile. More threads than TBB's
-///   global worker limit (hardware threads by default) are capped by TBB, which then prints
-///   a warning on stderr.
+/// - threads > 1: the tiles run in a fresh tbb::task_arena of arena_threads(threads) threads
+///   (the caller takes part) with tbb::simple_partitioner over tile indices, so every task is
+///   exactly one tile and idle threads steal whole tiles; the tiling never depends on the
+///   engine or on timing, only which thread runs which tile does. Tiles may run concurrently
+///   and in any order: the body must only write what its range owns. Creating the arena
+///   costs tens of microseconds; call this once per batch of work, not per tile.
 /// - Per-thread state (MXCSR for FTZ/DAZ, scratch buffers) is the body's business: it may
 ///   call tbb::this_task_arena::current_thread_index() to pick a per-thread slot.
 /// - An exception thrown by the body cancels the remaining tiles and is rethrown here.
@@ -46,7 +47,7 @@ void parallel_for_tiles(std::size_t count, std::size_t tile, int threads, Body&&
             run_tile(t);
         return;
     }
-    tbb::task_arena arena(threads);
+    tbb::task_arena arena(arena_threads(threads));
     arena.execute([&] {
         tbb::parallel_for(
             tbb::blocked_range<std::size_t>(0, tiles, 1),
