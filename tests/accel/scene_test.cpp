@@ -115,6 +115,30 @@ TEST(Scene, KeepsNoReferenceToTheCallersBuffers) {
     EXPECT_EQ(scene.report().triangles.kept, 2u);
 }
 
+// A moved-from Scene is the empty scene; a copy shares the tree and answers alike, and
+// outlives the scene it was copied from.
+TEST(Scene, MovedFromSceneIsEmpty) {
+    const Square square;
+    Scene original(square.positions, square.indices);
+    const Scene copy = original;
+    Scene moved = std::move(original);
+    EXPECT_TRUE(original.bounds().empty()); // NOLINT(bugprone-use-after-move): the contract
+    EXPECT_EQ(original.report().triangles.kept, 0u);
+    EXPECT_EQ(original.report().nodes, 0u);
+    expect_everything_misses(original);
+    Scene assigned;
+    assigned = std::move(moved);
+    EXPECT_TRUE(moved.bounds().empty()); // NOLINT(bugprone-use-after-move): the contract
+    expect_everything_misses(moved);
+    for (const Scene* scene : {&copy, static_cast<const Scene*>(&assigned)}) {
+        Ray ray = kDown;
+        Hit hit;
+        ASSERT_TRUE(scene->intersect(ray, hit));
+        EXPECT_EQ(hit.prim, 1u);
+        EXPECT_EQ(scene->report().triangles.kept, 2u);
+    }
+}
+
 TEST(Scene, MalformedMeshesAreErrors) {
     Square square;
     std::string message;
