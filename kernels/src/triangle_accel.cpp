@@ -7,6 +7,7 @@
 #include <string>
 
 #include "kdpack/error.hpp"
+#include "triangle_test.hpp"
 #include "vec3d.hpp"
 
 namespace kdpack {
@@ -108,11 +109,13 @@ std::vector<PrecomputedTriangle> precompute_mesh(const MeshView& mesh, Precomput
                  "index count " + std::to_string(mesh.indices.size()) + " is not a multiple of 3");
     require_mesh(mesh.triangle_count() < kInvalidPrim, "too many triangles for 32-bit ids");
     const std::size_t vertices = mesh.vertex_count();
+    // The message is built only for the bad index (building it for every index was 60 % of
+    // this function's instructions).
     for (std::size_t i = 0; i < mesh.indices.size(); ++i)
-        require_mesh(mesh.indices[i] < vertices, "index " + std::to_string(mesh.indices[i]) +
-                                                     " of triangle " + std::to_string(i / 3) +
-                                                     " is out of range (" +
-                                                     std::to_string(vertices) + " vertices)");
+        if (mesh.indices[i] >= vertices)
+            require_mesh(false, "index " + std::to_string(mesh.indices[i]) + " of triangle " +
+                                    std::to_string(i / 3) + " is out of range (" +
+                                    std::to_string(vertices) + " vertices)");
 
     PrecomputeReport counts;
     counts.input = mesh.triangle_count();
@@ -141,39 +144,8 @@ std::vector<PrecomputedTriangle> precompute_mesh(const MeshView& mesh, Precomput
     return out;
 }
 
-// The operation order below is part of the contract: the SIMD kernels in
-// kdpack/simd/triangle_kernels.hpp repeat it operation for operation, and this file and the
-// kernels are compiled with -ffp-contract=off, so both produce bit-identical t, u, v.
 bool intersect(const PrecomputedTriangle& tri, const Ray& ray, Hit& hit) {
-    const int k = static_cast<int>(tri.k);
-    const int ku = static_cast<int>(next_axis(tri.k));
-    const int kv = static_cast<int>(next_axis(static_cast<std::uint32_t>(ku)));
-    // Arrays, not Point3::operator[] (a chain of selects on the axis): indexed loads.
-    const float org[3] = {ray.origin.x, ray.origin.y, ray.origin.z};
-    const float dir[3] = {ray.direction.x, ray.direction.y, ray.direction.z};
-    const float ok = org[k], ou = org[ku], ov = org[kv];
-    const float dk = dir[k], du = dir[ku], dv = dir[kv];
-
-    // Division rather than a reciprocal: one rounding, and 0 (parallel ray) gives inf/NaN,
-    // which the window or the edge tests below reject.
-    const float denom = (dk + tri.n_u * du) + tri.n_v * dv;
-    const float num = ((tri.n_d - ok) - tri.n_u * ou) - tri.n_v * ov;
-    const float t = num / denom;
-    // |denom| <= FLT_MAX rejects non-finite directions: any inf component makes denom inf or
-    // NaN (its coefficient is 1 or |n_u|, |n_v| <= 1, and 0 * inf is NaN), and without this
-    // check an infinite D_k would give t = num / inf = 0 and a bogus hit at the origin.
-    if (!(t >= ray.tmin && t <= ray.tmax && t < hit.t && std::fabs(denom) <= FLT_MAX)) return false;
-
-    // A non-finite origin or an infinite t makes the hit point infinite or NaN, which fails
-    // an edge test (both edge equations have a non-zero coefficient), so a reported hit is
-    // always finite.
-    const float hu = ou + t * du;
-    const float hv = ov + t * dv;
-    const float beta = (tri.b_nu * hu + tri.b_nv * hv) + tri.b_d;
-    const float gamma = (tri.c_nu * hu + tri.c_nv * hv) + tri.c_d;
-    if (!(beta >= 0.0f && gamma >= 0.0f && beta + gamma <= 1.0f)) return false;
-    hit = {t, beta, gamma, tri.prim};
-    return true;
+    return intersect_precomputed(tri, ray, hit);
 }
 
 template <int M>
