@@ -12,6 +12,10 @@ add_library(kdpack_accel STATIC
   src/stream.cpp
 )
 
+# The single-ray traversal runs the scalar reference test inline (triangle_test.hpp): no
+# multiply-add contraction, so it rounds like the SIMD kernels whatever the global flags.
+set_property(SOURCE src/kd_traverse.cpp APPEND PROPERTY COMPILE_OPTIONS -ffp-contract=off)
+
 # The private headers, for the per-ISA traversal, the tests and in-tree tools that inspect
 # the tree (kdpack::internal); never installed.
 add_library(kdpack_accel_private INTERFACE)

@@ -23,8 +23,8 @@
 #include <tbb/parallel_invoke.h>
 #include <tbb/task_arena.h>
 
-#include "kd_build_tree.hpp"
 #include "arena_threads.hpp"
+#include "kd_build_tree.hpp"
 
 namespace kdpack::detail {
 namespace {

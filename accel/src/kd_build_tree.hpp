@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "kd_node.hpp"
+#include "kd_tree.hpp"
 #include "kdpack/aligned_vector.hpp"
 #include "kdpack/box.hpp"
 #include "kdpack/kd_build.hpp"
@@ -61,23 +62,27 @@ KdBuildTree build_kd_tree(const KdBuildInput& input, const Box3& bounds,
 /// (Sutherland-Hodgman against the six planes), so a triangle lying in a plane keeps a flat box.
 Box3 clip_triangle_to_box(Point3 a, Point3 b, Point3 c, const Box3& voxel);
 
+/// What flattening makes: the nodes, each triangle once and the leaves' references to them.
+struct FlatTree {
+    AlignedVector<KdNode>& nodes;
+    AlignedVector<KdTriangle>& triangles;
+    AlignedVector<std::uint32_t>& references;
+};
+
 /// Flattens `tree` (built over `tris`, inside `bounds`) into 8-byte nodes, with the children of
-/// every inner node as an adjacent pair in depth-first order, and the leaf triangles into
-/// k-uniform blocks in leaf order. Fills the tree-shape fields of `report` (nodes, leaves,
-/// depths, references, blocks, SAH cost, bytes). Throws kdpack::Error (invalid_argument) when
-/// an index does not fit the node's 30-bit field.
-template <int M>
+/// every inner node as an adjacent pair in depth-first order; each referenced triangle once,
+/// in the order of its first reference; and each leaf's references, grouped by projection
+/// axis. Fills the tree-shape fields of `report` (nodes, leaves, depths, references, SAH
+/// cost, bytes). Throws kdpack::Error (invalid_argument) when an index does not fit the
+/// node's 30-bit field.
 void flatten_kd_tree(const KdBuildTree& tree, std::span<const PrecomputedTriangle> tris,
-                     const Box3& bounds, const KdBuildOptions& options,
-                     AlignedVector<KdNode>& nodes, TriangleBlockVector<M>& blocks,
+                     const Box3& bounds, const KdBuildOptions& options, FlatTree& out,
                      KdBuildReport& report);
 
-/// The watertight mode's leaf blocks: for every block of `blocks`, one WatertightBlock holding
-/// the same triangles (their vertices read from `mesh`) in the same lanes, so that a leaf's
-/// block range indexes both arrays and the nodes serve both. Adds their size to `report`
-/// (watertight_block_bytes, bytes, bytes_per_triangle).
-template <int M>
-void make_watertight_blocks(std::span<const TriangleBlock<M>> blocks, const MeshView& mesh,
-                            WatertightBlockVector<M>& out, KdBuildReport& report);
+/// The watertight mode's triangles: for every triangle of `triangles`, its vertices read from
+/// `mesh`, index for index, so that the leaves' references serve both. Adds their size to
+/// `report` (watertight_bytes, bytes, bytes_per_triangle).
+void make_watertight_triangles(std::span<const KdTriangle> triangles, const MeshView& mesh,
+                               AlignedVector<WatertightTriangle>& out, KdBuildReport& report);
 
 } // namespace kdpack::detail

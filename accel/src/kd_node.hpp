@@ -1,10 +1,10 @@
 // The flattened kd-tree node: 8 bytes, two 32-bit words (pbrt-v4's KdAccelNode layout, with
 // the children stored as an adjacent pair instead of "below child next").
 //
-//   word 0   inner: split position (float bits)     leaf: index of the leaf's first block
+//   word 0   inner: split position (float bits)     leaf: index of its first reference
 //   word 1   bits 0-1: axis 0/1/2, or 3 for a leaf
 //            bits 2-31 inner: index of the child pair (below = pair, above = pair + 1)
-//                      leaf:  number of triangle blocks of the leaf
+//                      leaf:  number of triangle references of the leaf
 //
 // An adjacent pair keeps both children in one cache line most of the time, and both
 // children are addressed by one index, which the packet traversal (which often visits
@@ -19,7 +19,7 @@ namespace kdpack {
 /// One node of the flattened kd-tree; see the file comment for the encoding.
 class KdNode {
   public:
-    /// Largest child-pair index or leaf block count the 30-bit field holds.
+    /// Largest child-pair index or leaf reference count the 30-bit field holds.
     static constexpr std::uint32_t kMaxField = (1u << 30) - 1;
 
     /// An empty leaf.
@@ -31,10 +31,10 @@ class KdNode {
         return KdNode(std::bit_cast<std::uint32_t>(split),
                       (pair << 2) | static_cast<std::uint32_t>(axis));
     }
-    /// A leaf holding blocks [first_block, first_block + block_count).
-    /// Precondition: block_count <= kMaxField.
-    static constexpr KdNode leaf(std::uint32_t first_block, std::uint32_t block_count) {
-        return KdNode(first_block, (block_count << 2) | kLeafTag);
+    /// A leaf holding references [first, first + count) of KdTree::references().
+    /// Precondition: count <= kMaxField.
+    static constexpr KdNode leaf(std::uint32_t first, std::uint32_t count) {
+        return KdNode(first, (count << 2) | kLeafTag);
     }
 
     constexpr bool is_leaf() const { return (word1_ & 3u) == kLeafTag; }
@@ -44,10 +44,10 @@ class KdNode {
     constexpr float split() const { return std::bit_cast<float>(word0_); }
     /// Index of the below child of an inner node; the above child follows it.
     constexpr std::uint32_t below_child() const { return word1_ >> 2; }
-    /// Index of the first block of a leaf.
-    constexpr std::uint32_t first_block() const { return word0_; }
-    /// Number of blocks of a leaf (0 for an empty leaf).
-    constexpr std::uint32_t block_count() const { return word1_ >> 2; }
+    /// Index of the first reference of a leaf.
+    constexpr std::uint32_t first_reference() const { return word0_; }
+    /// Number of references of a leaf (0 for an empty leaf).
+    constexpr std::uint32_t reference_count() const { return word1_ >> 2; }
 
     friend constexpr bool operator==(const KdNode&, const KdNode&) = default;
 

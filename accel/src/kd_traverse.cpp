@@ -18,22 +18,19 @@
 // corner thus visits the cell, and a ray lying in (or parallel to and near) a split plane
 // visits both children over its whole range. The band is added to split - O before the
 // division by D, so D = 0 (1/D = +-inf) needs no special case.
-// The packet traversal (kd_packet_traversal.hpp) makes the same decisions.
+// The packet traversal (traversal/packet_traversal.hpp) makes the same decisions.
 
-// Leaves run the projection test on blocks_ or, in the watertight mode, the watertight test
-// on watertight_blocks_ (same block indices): a template parameter, chosen once per ray.
-//
-// Leaves: each k-uniform block is tested as one SSE2 "one ray x 4 triangles" kernel
-// (simd/triangle_kernels.hpp; SSE2 is part of x86-64, so this TU needs no ISA dispatch),
-// bit-identical to the scalar test lane by lane in storage order; any-hit returns at the
-// first block with a hit.
+// Leaves test their referenced triangles one at a time, in storage order, with the scalar
+// projection test (triangle_test.hpp, the reference itself) or, in the watertight mode, the
+// scalar watertight test on the same index: a template parameter, chosen once per ray.
+// Any-hit returns at the first hit.
 #include <algorithm>
 #include <cmath>
 
 #include "kd_tree.hpp"
 #include "kdpack/slab.hpp"
-#include "simd/triangle_kernels.hpp"
-#include "simd/triangle_watertight_kernels.hpp"
+#include "kdpack/triangle_watertight.hpp"
+#include "triangle_test.hpp"
 
 namespace kdpack {
 namespace {
@@ -67,7 +64,7 @@ bool traceable(const Ray& ray) {
 template <bool AnyHit, bool Count, bool Watertight>
 bool KdTree::traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const {
     // Rays are counted as the packet traversal counts its lanes: after the zero directions.
-    if (blocks_.empty() || ray.direction == Vec3{}) return false;
+    if (triangles_.empty() || ray.direction == Vec3{}) return false;
     if constexpr (Count) ++stats->rays;
     if (!traceable(ray)) return false;
     // The ray in the watertight test's form, prepared once (unused by the projection test).
@@ -160,20 +157,15 @@ bool KdTree::traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const {
         }
 
         if constexpr (Count) ++counted.leaves;
-        const std::uint32_t end = node.first_block() + node.block_count();
-        for (std::uint32_t b = node.first_block(); b < end; ++b) {
-            // The whole block at once (SSE2, which every x86-64 has: no dispatch needed),
-            // bit-identical to the scalar test lane by lane in storage order.
+        const std::uint32_t end = node.first_reference() + node.reference_count();
+        for (std::uint32_t r = node.first_reference(); r < end; ++r) {
+            const std::uint32_t t = references_[r];
             bool any;
-            if constexpr (Watertight) {
-                const WatertightBlock& block = watertight_blocks_[b];
-                if constexpr (Count) counted.triangle_tests += block.count();
-                any = simd::intersect_watertight_block<AnyHit, xsimd::sse2>(sheared, block, hit);
-            } else {
-                const Block& block = blocks_[b];
-                if constexpr (Count) counted.triangle_tests += block.count();
-                any = simd::intersect_block<AnyHit, xsimd::sse2>(ray, block, hit);
-            }
+            if constexpr (Watertight)
+                any = kdpack::intersect(watertight_triangles_[t], sheared, hit);
+            else
+                any = intersect_precomputed(triangles_[t].terms, ray, hit);
+            if constexpr (Count) ++counted.triangle_tests;
             if (any) {
                 if constexpr (AnyHit) return true;
                 found = true;

@@ -71,12 +71,12 @@ KdTree KdTree::build(const MeshView& mesh, const KdBuildOptions& options, bool w
     } else {
         built = detail::build_kd_tree({mesh, mesh_tri}, tree.bounds_, options);
     }
-    detail::flatten_kd_tree<kBlockWidth>(built, tris, tree.bounds_, options, tree.nodes_,
-                                         tree.blocks_, tree.report_);
+    detail::FlatTree flat{tree.nodes_, tree.triangles_, tree.references_};
+    detail::flatten_kd_tree(built, tris, tree.bounds_, options, flat, tree.report_);
     tree.watertight_ = watertight;
     if (watertight)
-        detail::make_watertight_blocks<kBlockWidth>(tree.blocks_, mesh, tree.watertight_blocks_,
-                                                    tree.report_);
+        detail::make_watertight_triangles(tree.triangles_, mesh, tree.watertight_triangles_,
+                                          tree.report_);
     tree.clip_bounds_ = padded(tree.bounds_);
     tree.coordinate_scale_ = magnitude(tree.clip_bounds_);
     tree.report_.build_seconds =

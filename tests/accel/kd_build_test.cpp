@@ -145,12 +145,14 @@ TEST(KdBuild, PerfectSplitsBeatBoxClassification) {
     EXPECT_LT(tree.report().references, box_overlaps / 2);
 }
 
+template <class T>
+bool same_bytes(std::span<const T> a, std::span<const T> b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size_bytes()) == 0;
+}
+
 bool same_tree(const KdTree& a, const KdTree& b) {
-    const auto na = a.nodes(), nb = b.nodes();
-    const auto ba = a.blocks(), bb = b.blocks();
-    return na.size() == nb.size() && ba.size() == bb.size() &&
-           std::memcmp(na.data(), nb.data(), na.size_bytes()) == 0 &&
-           std::memcmp(ba.data(), bb.data(), ba.size_bytes()) == 0;
+    return same_bytes(a.nodes(), b.nodes()) && same_bytes(a.triangles(), b.triangles()) &&
+           same_bytes(a.references(), b.references());
 }
 
 TEST(KdBuild, DeterministicAcrossThreadCounts) {
@@ -260,11 +262,8 @@ TEST(KdBuild, DegenerateTrianglesAreExcludedAndCounted) {
     EXPECT_EQ(r.triangles.kept, 200u);
     EXPECT_EQ(r.triangles.zero_area, 2u);
     EXPECT_EQ(r.triangles.non_finite, 2u);
-    for (const KdTree::Block& b : tree.blocks())
-        for (int lane = 0; lane < KdTree::kBlockWidth; ++lane)
-            if (b.valid_mask & (1u << lane)) {
-                EXPECT_LT(b.prim[lane], 200u);
-            }
+    for (const KdTriangle& t : tree.triangles())
+        EXPECT_LT(t.terms.prim, 200u);
     // The NaN/Inf vertices do not leak into the bounds.
     EXPECT_TRUE(is_finite(tree.bounds().lo) && is_finite(tree.bounds().hi));
 }
@@ -277,7 +276,8 @@ TEST(KdBuild, EmptyScenesGiveEmptyTrees) {
         EXPECT_EQ(tree.report().nodes, 1u);
         EXPECT_EQ(tree.report().leaves, 1u);
         EXPECT_EQ(tree.report().empty_leaves, 1u);
-        EXPECT_EQ(tree.blocks().size(), 0u);
+        EXPECT_EQ(tree.triangles().size(), 0u);
+        EXPECT_EQ(tree.references().size(), 0u);
         EXPECT_TRUE(tree.bounds().empty());
         EXPECT_EQ(tree.report().bytes_per_triangle, 0.0);
     }

@@ -37,15 +37,15 @@ TEST(KdNode, LeafRoundTrips) {
         for (std::uint32_t count : counts) {
             const KdNode node = KdNode::leaf(first, count);
             EXPECT_TRUE(node.is_leaf());
-            EXPECT_EQ(node.first_block(), first);
-            EXPECT_EQ(node.block_count(), count);
+            EXPECT_EQ(node.first_reference(), first);
+            EXPECT_EQ(node.reference_count(), count);
         }
 }
 
 TEST(KdNode, DefaultIsEmptyLeaf) {
     const KdNode node;
     EXPECT_TRUE(node.is_leaf());
-    EXPECT_EQ(node.block_count(), 0u);
+    EXPECT_EQ(node.reference_count(), 0u);
     EXPECT_EQ(node, KdNode::leaf(0, 0));
 }
 

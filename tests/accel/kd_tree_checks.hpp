@@ -17,11 +17,25 @@ struct LeafInfo {
     std::vector<std::uint32_t> prims;
 };
 
+/// The primitive ids a leaf references, in storage order.
+inline std::vector<std::uint32_t> leaf_prims(const KdTree& tree, const KdNode& leaf) {
+    std::vector<std::uint32_t> prims;
+    const auto refs = tree.references();
+    for (std::uint32_t r = leaf.first_reference();
+         r < leaf.first_reference() + leaf.reference_count() && r < refs.size(); ++r)
+        prims.push_back(tree.triangles()[refs[r]].terms.prim);
+    return prims;
+}
+
 /// Checks the structure of `tree` and returns its leaves in depth-first order.
 inline std::vector<LeafInfo> check_structure(const KdTree& tree) {
     std::vector<LeafInfo> leaves;
     std::vector<int> seen(tree.nodes().size(), 0);
-    std::uint32_t next_block = 0;
+    std::uint32_t next_reference = 0;
+    const auto triangles = tree.triangles();
+    const auto refs = tree.references();
+    // Triangles are stored in the order of their first reference, depth first.
+    std::uint32_t next_new = 0;
     walk_tree(tree, [&](std::uint32_t index, const KdNode& node, const Box3& voxel, int) {
         ++seen[index];
         if (!node.is_leaf()) {
@@ -29,24 +43,20 @@ inline std::vector<LeafInfo> check_structure(const KdTree& tree) {
             EXPECT_GT(voxel.hi[node.axis()], node.split()) << "node " << index;
             return;
         }
-        // Leaves own consecutive runs of blocks, in depth-first order.
-        EXPECT_EQ(node.first_block(), next_block) << "leaf " << index;
-        next_block = node.first_block() + node.block_count();
-        LeafInfo leaf{voxel, {}};
-        for (std::uint32_t b = node.first_block(); b < next_block && b < tree.blocks().size();
-             ++b) {
-            const KdTree::Block& block = tree.blocks()[b];
-            EXPECT_LT(block.k, 3u);
-            // Real lanes first, then padding that names no primitive.
-            EXPECT_NE(block.valid_mask, 0u);
-            EXPECT_EQ(block.valid_mask & (block.valid_mask + 1), 0u);
-            for (int lane = 0; lane < KdTree::kBlockWidth; ++lane) {
-                if (block.valid_mask & (1u << lane)) {
-                    EXPECT_EQ(block.lane(lane).k, block.k);
-                    leaf.prims.push_back(block.prim[lane]);
-                } else {
-                    EXPECT_EQ(block.prim[lane], kInvalidPrim);
-                }
+        // Leaves own consecutive runs of references, in depth-first order, grouped by k.
+        EXPECT_EQ(node.first_reference(), next_reference) << "leaf " << index;
+        next_reference = node.first_reference() + node.reference_count();
+        LeafInfo leaf{voxel, leaf_prims(tree, node)};
+        std::uint32_t last_k = 0;
+        for (std::uint32_t r = node.first_reference(); r < next_reference && r < refs.size(); ++r) {
+            ASSERT_LT(refs[r], triangles.size()) << "leaf " << index;
+            const std::uint32_t k = triangles[refs[r]].terms.k;
+            EXPECT_LT(k, 3u);
+            EXPECT_GE(k, last_k) << "leaf " << index << ": references not grouped by k";
+            last_k = k;
+            if (refs[r] >= next_new) {
+                EXPECT_EQ(refs[r], next_new) << "triangles not in first-reference order";
+                next_new = refs[r] + 1;
             }
         }
         std::vector<std::uint32_t> sorted = leaf.prims;
@@ -55,7 +65,8 @@ inline std::vector<LeafInfo> check_structure(const KdTree& tree) {
             << "leaf " << index << " references a triangle twice";
         leaves.push_back(std::move(leaf));
     });
-    EXPECT_EQ(next_block, tree.blocks().size());
+    EXPECT_EQ(next_reference, refs.size());
+    EXPECT_EQ(next_new, triangles.size()) << "a stored triangle that no leaf references";
     for (std::size_t i = 0; i < seen.size(); ++i)
         EXPECT_EQ(seen[i], 1) << "node " << i;
     return leaves;
@@ -69,8 +80,7 @@ inline void expect_no_empty_inner_nodes(const KdTree& tree) {
     for (std::size_t i = nodes.size(); i-- > 0;) {
         const KdNode& node = nodes[i];
         if (node.is_leaf()) {
-            for (std::uint32_t b = 0; b < node.block_count(); ++b)
-                refs[i] += tree.blocks()[node.first_block() + b].count();
+            refs[i] = node.reference_count();
         } else {
             ASSERT_GT(node.below_child(), i);
             refs[i] = refs[node.below_child()] + refs[node.below_child() + 1];
@@ -85,15 +95,13 @@ inline void expect_report_consistent(const KdTree& tree, std::size_t kept) {
     EXPECT_EQ(r.nodes, tree.nodes().size());
     EXPECT_EQ(r.nodes, 2 * r.leaves - 1); // every inner node has two children
     EXPECT_LE(r.empty_leaves, r.leaves);
-    EXPECT_EQ(r.blocks, tree.blocks().size());
     EXPECT_LE(r.max_depth, r.max_depth_limit);
     EXPECT_LE(r.max_depth_limit, kKdMaxDepth);
     EXPECT_GE(r.references, kept); // every triangle is referenced at least once
-    std::size_t lanes = 0;
-    for (const KdTree::Block& b : tree.blocks())
-        lanes += b.count();
-    EXPECT_EQ(lanes, r.references);
-    EXPECT_EQ(r.bytes, r.nodes * sizeof(KdNode) + r.blocks * sizeof(KdTree::Block));
+    EXPECT_EQ(tree.references().size(), r.references);
+    EXPECT_EQ(tree.triangles().size(), kept); // each kept triangle stored once
+    EXPECT_EQ(r.bytes, r.nodes * sizeof(KdNode) + kept * sizeof(KdTriangle) +
+                           r.references * sizeof(std::uint32_t) + r.watertight_bytes);
     EXPECT_GT(r.sah_cost, 0.0);
     EXPECT_GE(r.build_seconds, 0.0);
 }
@@ -105,12 +113,8 @@ inline bool leaf_at_point_has(const KdTree& tree, std::uint32_t index, Point3 p,
                               std::uint32_t prim) {
     const KdNode& node = tree.nodes()[index];
     if (node.is_leaf()) {
-        for (std::uint32_t b = 0; b < node.block_count(); ++b) {
-            const KdTree::Block& block = tree.blocks()[node.first_block() + b];
-            for (int lane = 0; lane < KdTree::kBlockWidth; ++lane)
-                if ((block.valid_mask >> lane & 1u) && block.prim[lane] == prim) return true;
-        }
-        return false;
+        const std::vector<std::uint32_t> prims = leaf_prims(tree, node);
+        return std::find(prims.begin(), prims.end(), prim) != prims.end();
     }
     const float d = p[node.axis()] - node.split();
     if (d < -eps) return leaf_at_point_has(tree, node.below_child(), p, eps, prim);

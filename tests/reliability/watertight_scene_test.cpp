@@ -117,37 +117,34 @@ TEST(WatertightScene, RandomSoupsMatchTheScalarReference) {
     }
 }
 
-TEST(WatertightScene, LeafBlocksMirrorTheProjectionBlocks) {
+TEST(WatertightScene, WatertightTrianglesMirrorTheProjectionTriangles) {
     const Soup soup = random_soup(300, 0.0f, 5);
     SceneOptions options;
     options.watertight = true;
     const Scene fast(soup.view());
     const Scene tight(soup.view(), options);
     EXPECT_FALSE(fast.watertight());
-    EXPECT_TRUE(kdpack::detail::scene_tree(fast).watertight_blocks().empty());
-    EXPECT_EQ(fast.report().watertight_block_bytes, 0u);
+    EXPECT_TRUE(kdpack::detail::scene_tree(fast).watertight_triangles().empty());
+    EXPECT_EQ(fast.report().watertight_bytes, 0u);
 
-    const auto blocks = kdpack::detail::scene_tree(tight).blocks();
-    const auto wblocks = kdpack::detail::scene_tree(tight).watertight_blocks();
-    ASSERT_EQ(wblocks.size(), blocks.size());
+    const KdTree& tree = kdpack::detail::scene_tree(tight);
+    const auto triangles = tree.triangles();
+    const auto watertight = tree.watertight_triangles();
+    ASSERT_EQ(watertight.size(), triangles.size());
     const MeshView view = soup.view();
-    for (std::size_t b = 0; b < blocks.size(); ++b) {
-        ASSERT_EQ(wblocks[b].valid_mask, blocks[b].valid_mask) << "block " << b;
-        for (int lane = 0; lane < KdTree::kBlockWidth; ++lane) {
-            if (!((blocks[b].valid_mask >> lane) & 1u)) continue;
-            const WatertightTriangle t = wblocks[b].lane(lane);
-            ASSERT_EQ(t.prim, blocks[b].prim[lane]) << "block " << b << " lane " << lane;
-            EXPECT_EQ(t.a, view.corner(t.prim, 0));
-            EXPECT_EQ(t.b, view.corner(t.prim, 1));
-            EXPECT_EQ(t.c, view.corner(t.prim, 2));
-        }
+    for (std::size_t i = 0; i < triangles.size(); ++i) {
+        const WatertightTriangle& t = watertight[i];
+        ASSERT_EQ(t.prim, triangles[i].terms.prim) << "triangle " << i;
+        EXPECT_EQ(t.a, view.corner(t.prim, 0));
+        EXPECT_EQ(t.b, view.corner(t.prim, 1));
+        EXPECT_EQ(t.c, view.corner(t.prim, 2));
     }
-    // Same tree, plus the watertight blocks in the byte count.
+    // Same tree, plus the watertight vertices in the byte count.
     const KdBuildReport& r = tight.report();
     EXPECT_EQ(r.nodes, fast.report().nodes);
-    EXPECT_EQ(r.watertight_block_bytes, wblocks.size() * sizeof(KdTree::WatertightBlock));
-    EXPECT_EQ(r.bytes, fast.report().bytes + r.watertight_block_bytes);
-    EXPECT_EQ(r.bytes, r.node_bytes + r.block_bytes + r.watertight_block_bytes);
+    EXPECT_EQ(r.watertight_bytes, watertight.size() * sizeof(WatertightTriangle));
+    EXPECT_EQ(r.bytes, fast.report().bytes + r.watertight_bytes);
+    EXPECT_EQ(r.bytes, r.node_bytes + r.triangle_bytes + r.reference_bytes + r.watertight_bytes);
 }
 
 } // namespace

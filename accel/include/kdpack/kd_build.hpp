@@ -78,15 +78,16 @@ struct KdBuildReport {
     std::size_t references = 0;           ///< triangle references summed over the leaves
     double references_per_triangle = 0.0; ///< references / kept triangles
     double triangles_per_leaf = 0.0;      ///< references / non-empty leaves
-    std::size_t blocks = 0;               ///< leaf triangle blocks (padding included)
     /// SAH cost of the whole tree: sum over inner nodes of K_T * SA(node)/SA(root) plus sum
     /// over leaves of K_I * N(leaf) * SA(leaf)/SA(root).
     double sah_cost = 0.0;
-    std::size_t node_bytes = 0;  ///< bytes of the node array
-    std::size_t block_bytes = 0; ///< bytes of the leaf blocks
-    /// bytes of the watertight mode's leaf blocks (0 unless the tree was built with it)
-    std::size_t watertight_block_bytes = 0;
-    std::size_t bytes = 0;           ///< node_bytes + block_bytes + watertight_block_bytes
+    std::size_t node_bytes = 0;      ///< bytes of the node array
+    std::size_t triangle_bytes = 0;  ///< bytes of the triangles' precomputed terms (48 each)
+    std::size_t reference_bytes = 0; ///< bytes of the leaves' references (4 each)
+    /// bytes of the watertight mode's triangle vertices (0 unless the tree was built with it)
+    std::size_t watertight_bytes = 0;
+    /// node_bytes + triangle_bytes + reference_bytes + watertight_bytes
+    std::size_t bytes = 0;
     double bytes_per_triangle = 0.0; ///< bytes / kept triangles (0 for an empty tree)
 };
 

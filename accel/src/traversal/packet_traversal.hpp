@@ -7,7 +7,7 @@
 // only, the far child only, or both (far pushed on a fixed-size stack of {node, tnear[W],
 // tfar[W]}), depending on which of its active lanes need which side. Because the signs are
 // shared, "near" is the same child for every lane. Leaves are intersected with the SIMD
-// packet x block kernel (simd/triangle_kernels.hpp).
+// packet x triangle kernel (simd/triangle_kernels.hpp), one referenced triangle at a time.
 //
 // Early termination. A lane is finished once its hit is no farther than the start of every
 // cell still on the stack for it: every point before that has been searched. Each stack entry
@@ -31,10 +31,10 @@
 // an 8 x 8 pixel block of camera rays), which shares a step's node load, branches and stack
 // walk among 64 rays (docs/traversal.md, "Group traversal").
 //
-// Leaves run the projection test (intersect_block) on KdTree::blocks() or, in the
-// watertight mode, the watertight test (intersect_watertight_block) on
-// KdTree::watertight_blocks(): the Block type parameter, chosen once per register packet
-// (traverse_kd_tree).
+// Leaves run the projection test (intersect_triangle) on the referenced KdTree::triangles()
+// or, in the watertight mode, the watertight test (intersect_watertight_triangle) on
+// KdTree::watertight_triangles(): the Triangle type parameter, chosen once per register
+// packet (traverse_kd_tree).
 //
 // Include only from a translation unit compiled with the arch's flags (the per-ISA TUs generated
 // from traversal_isa.cpp.in).
@@ -130,11 +130,11 @@ template <class Arch>
 /// occluded lanes (hits[g].t bounds the distance: pass HitPacket::none()). `scale` is
 /// KdTree::coordinate_scale(). Count = true adds the work to `counters` (a step of the G
 /// packets counts once, its active lanes over all of them).
-template <bool AnyHit, bool Count, int G, class Arch, class Block>
-void traverse_kd_packets(std::span<const KdNode> nodes, std::span<const Block> blocks,
-                         const Box3& bounds, float scale, const RayPacket<Arch>* rays,
-                         std::uint32_t octant, HitPacket<Arch>* hits, Mask<Arch>* found,
-                         TraversalStats& counters) {
+template <bool AnyHit, bool Count, int G, class Arch, class Triangle>
+void traverse_kd_packets(std::span<const KdNode> nodes, std::span<const Triangle> triangles,
+                         std::span<const std::uint32_t> references, const Box3& bounds, float scale,
+                         const RayPacket<Arch>* rays, std::uint32_t octant, HitPacket<Arch>* hits,
+                         Mask<Arch>* found, TraversalStats& counters) {
     using F = Floats<Arch>;
     const F inf(kInfinity);
     // The scene box grown by the widest box band of the active lanes (kd_traverse.cpp grows
@@ -167,8 +167,8 @@ void traverse_kd_packets(std::span<const KdNode> nodes, std::span<const Block> b
         terms[g] = split_terms(rays[g]);
     }
     if (!any_alive) return;
-    constexpr bool kWatertight = std::is_same_v<Block, KdTree::WatertightBlock>;
-    static_assert(kWatertight || std::is_same_v<Block, KdTree::Block>);
+    constexpr bool kWatertight = std::is_same_v<Triangle, WatertightTriangle>;
+    static_assert(kWatertight || std::is_same_v<Triangle, KdTriangle>);
     // The watertight test's form of the rays, prepared once per traversal.
     struct NoSheared {};
     using Sheared = std::conditional_t<kWatertight, WatertightPacket<Arch>, NoSheared>;
@@ -249,26 +249,26 @@ void traverse_kd_packets(std::span<const KdNode> nodes, std::span<const Block> b
         return to_far ? far : near;
     };
 
-    // A leaf: every block against every packet with active lanes.
+    // A leaf: every referenced triangle against every packet with active lanes, in storage
+    // order (grouped by projection axis, so the projection's row choice is predictable).
     const auto visit_leaf = [&](const KdNode& node) __attribute__((always_inline)) {
         count_visit(counters.leaves);
-        const std::uint32_t end = node.first_block() + node.block_count();
-        for (std::uint32_t b = node.first_block(); b < end; ++b) {
-            const Block& block = blocks[b];
+        const std::uint32_t end = node.first_reference() + node.reference_count();
+        for (std::uint32_t r = node.first_reference(); r < end; ++r) {
+            const Triangle& triangle = triangles[references[r]];
             bool any_active = false;
             for (int g = 0; g < G; ++g) {
                 if (xsimd::none(active[g])) continue;
                 if constexpr (Count) {
-                    const int real = block.count();
-                    counters.triangle_tests += real;
-                    counters.lane_triangle_tests +=
-                        static_cast<std::uint64_t>(real) * std::popcount(to_bitmask(active[g]));
+                    ++counters.triangle_tests;
+                    counters.lane_triangle_tests += std::popcount(to_bitmask(active[g]));
                 }
                 Mask<Arch> hit;
                 if constexpr (kWatertight)
-                    hit = intersect_watertight_block<AnyHit>(sheared[g], active[g], block, hits[g]);
+                    hit = intersect_watertight_triangle<AnyHit>(sheared[g], active[g], triangle,
+                                                                hits[g]);
                 else
-                    hit = intersect_block<AnyHit>(rays[g], active[g], block, hits[g]);
+                    hit = intersect_triangle<AnyHit>(rays[g], active[g], triangle.terms, hits[g]);
                 found[g] = found[g] | hit;
                 if constexpr (AnyHit) {
                     alive[g] = and_not(alive[g], hit);
@@ -322,19 +322,19 @@ void traverse_kd_packets(std::span<const KdNode> nodes, std::span<const Block> b
     }
 }
 
-/// traverse_kd_packets from the root over the leaf blocks of the tree's mode: the watertight
-/// blocks in the watertight mode, the projection blocks otherwise.
+/// traverse_kd_packets from the root over the triangles of the tree's mode: their vertices
+/// in the watertight mode, their precomputed terms otherwise.
 template <bool AnyHit, bool Count, int G, class Arch>
 void traverse_kd_tree(const KdTree& tree, const RayPacket<Arch>* rays, std::uint32_t octant,
                       HitPacket<Arch>* hits, Mask<Arch>* found, TraversalStats& counters) {
     if (tree.watertight())
-        traverse_kd_packets<AnyHit, Count, G>(tree.nodes(), tree.watertight_blocks(),
+        traverse_kd_packets<AnyHit, Count, G>(
+            tree.nodes(), tree.watertight_triangles(), tree.references(), tree.clip_bounds(),
+            tree.coordinate_scale(), rays, octant, hits, found, counters);
+    else
+        traverse_kd_packets<AnyHit, Count, G>(tree.nodes(), tree.triangles(), tree.references(),
                                               tree.clip_bounds(), tree.coordinate_scale(), rays,
                                               octant, hits, found, counters);
-    else
-        traverse_kd_packets<AnyHit, Count, G>(tree.nodes(), tree.blocks(), tree.clip_bounds(),
-                                              tree.coordinate_scale(), rays, octant, hits, found,
-                                              counters);
 }
 
 /// Adds one traversal's counters to `stats` (a traversal that visited a node is a packet).
@@ -392,7 +392,7 @@ std::uint32_t trace_memory_packet(const KdTree& tree, kdpack::RayPacket<W>& rays
                                   TraversalStats* stats) {
     constexpr int N = kWidthOf<Arch>;
     static_assert(W % N == 0, "the memory packet is a whole number of register packets");
-    if (tree.blocks().empty()) return 0;
+    if (tree.triangles().empty()) return 0;
     std::uint32_t result = 0;
     for (int first = 0; first < W; first += N) {
         if (((valid >> first) & first_lanes(N)) == 0) continue;
@@ -427,7 +427,7 @@ void trace_memory_group(const KdTree& tree, kdpack::RayPacket<W>* rays, kdpack::
     static_assert(W % N == 0 && kGroupRays % W == 0);
     for (int m = 0; m < count; ++m)
         result[m] = 0;
-    if (tree.blocks().empty()) return;
+    if (tree.triangles().empty()) return;
     RayPacket<Arch> r[G];
     HitPacket<Arch> h[G];
     Mask<Arch> found[G];
