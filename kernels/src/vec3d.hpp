@@ -11,8 +11,8 @@ namespace kdpack {
 struct Vec3d {
     double x = 0.0, y = 0.0, z = 0.0;
 
-    constexpr double operator[](int axis) const { return axis == 0 ? x : axis == 1 ? y : z; }
-    constexpr double& operator[](int axis) { return axis == 0 ? x : axis == 1 ? y : z; }
+    constexpr double operator[](unsigned axis) const { return axis == 0 ? x : axis == 1 ? y : z; }
+    constexpr double& operator[](unsigned axis) { return axis == 0 ? x : axis == 1 ? y : z; }
 };
 
 constexpr Vec3d widen(Point3 p) {
