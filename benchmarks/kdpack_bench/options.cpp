@@ -1,6 +1,7 @@
 #include "options.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <stdexcept>
 
@@ -32,6 +33,9 @@ std::optional<Options> parse_options(int argc, char** argv) {
         ("camera", "eye, look-at point and vertical fov in degrees: ex,ey,ez,lx,ly,lz,fov "
                    "(default: the scene's entry in the support library's view table)",
          cxxopts::value<std::string>())
+        ("floor", "add a square floor of this half-size under the scene (2 triangles, just below "
+                  "its bounds); the view, light and AO length stay the scene's own",
+         cxxopts::value(o.floor))
         ("width", "image width of the primary rays", cxxopts::value(o.width))
         ("height", "image height of the primary rays", cxxopts::value(o.height))
         ("threads", "tracing threads, 1 or 2 (also kdpack's build threads)",
@@ -77,6 +81,8 @@ std::optional<Options> parse_options(int argc, char** argv) {
     require(parsed.count("scene") == 0 || !o.scene.empty(),
             "--scene: empty path (leave it out for the built-in scene)");
     if (parsed.count("camera") != 0) o.camera = parsed["camera"].as<std::string>();
+    require(std::isfinite(o.floor) && o.floor >= 0.0 && o.floor <= 1e30,
+            "--floor must be a half-size in [0, 1e30]");
     require(o.width >= 1 && o.width <= 16384, "--width must lie in [1, 16384]");
     require(o.height >= 1 && o.height <= 16384, "--height must lie in [1, 16384]");
     require(o.threads == 1 || o.threads == 2, "--threads must be 1 or 2");

@@ -13,6 +13,9 @@ struct Options {
     std::string scene;                  ///< mesh file; empty = the built-in default scene
     std::vector<std::string> workloads; ///< subset of primary, shadow, ao, diffuse (in order)
     std::optional<std::string> camera;  ///< "ex,ey,ez,lx,ly,lz,fov" overriding the view table
+    /// Half-size of a square ground plane added under the scene (0 = none): a model on a huge
+    /// floor, the view and the secondary rays' lengths those of the model alone.
+    double floor = 0.0;
     int width = 1024;
     int height = 1024;
     int threads = 2;    ///< tracing and kdpack build threads: 1 or 2

@@ -2,7 +2,9 @@
 
 #include "kdpack_tools/procedural.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <optional>
 
@@ -14,6 +16,39 @@ namespace {
 std::string file_stem(const std::string& path) {
     std::string name = std::filesystem::path(path).filename().string();
     return name.substr(0, name.find('.'));
+}
+
+/// "1e+06" for 1e6, "250" for 250: short enough for the scene column.
+std::string short_number(double value) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", value);
+    return text;
+}
+
+/// Appends two triangles: a square of half-size `half` centred under `bounds` in the plane
+/// normal to the view's dominant up axis, a thousandth of the bounds' extent below them so
+/// that it is never coplanar with the scene's own floor.
+void add_floor(tools::Mesh& mesh, const Box3& bounds, Vec3 up, double half) {
+    int axis = 0;
+    for (int a = 1; a < 3; ++a)
+        if (std::fabs(up[a]) > std::fabs(up[axis])) axis = a;
+    const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+    const Vec3 extent = bounds.diagonal();
+    const double gap = 1e-3 * std::max({double(extent.x), double(extent.y), double(extent.z)});
+    const double level =
+        up[axis] > 0.0f ? double(bounds.lo[axis]) - gap : double(bounds.hi[axis]) + gap;
+    const auto corner = [&](double su, double sv) {
+        double p[3];
+        p[axis] = level;
+        p[u] = 0.5 * (double(bounds.lo[u]) + double(bounds.hi[u])) + su * half;
+        p[v] = 0.5 * (double(bounds.lo[v]) + double(bounds.hi[v])) + sv * half;
+        const auto first = static_cast<std::uint32_t>(mesh.positions.size() / 3);
+        for (double c : p)
+            mesh.positions.push_back(static_cast<float>(c));
+        return first;
+    };
+    const std::uint32_t a = corner(-1, -1), b = corner(1, -1), c = corner(1, 1), d = corner(-1, 1);
+    mesh.indices.insert(mesh.indices.end(), {a, b, c, a, c, d});
 }
 
 } // namespace
@@ -38,6 +73,11 @@ BenchScene setup_scene(const Options& options, const Progress& progress) {
     scene.diagonal = std::sqrt(double(d.x) * d.x + double(d.y) * d.y + double(d.z) * d.z);
     scene.view = override_view ? *override_view : tools::view_for(scene.name, scene.bounds);
     scene.view_text = tools::describe(scene.view);
+    if (options.floor > 0.0) {
+        add_floor(scene.mesh, scene.bounds, scene.view.up, options.floor);
+        scene.name += "+floor" + short_number(options.floor);
+        progress.step("scene: added a floor of half-size " + short_number(options.floor));
+    }
     return scene;
 }
 

@@ -13,15 +13,16 @@ namespace kdpack::bench {
 
 struct BenchScene {
     tools::Mesh mesh;
-    std::string name; ///< file stem ("conference") or the procedural scene's name
-    Box3 bounds;
+    std::string name; ///< file stem ("conference") or the procedural scene's name, "+floor1e+06"
+    Box3 bounds;      ///< of the scene without the --floor (its rays are the same)
     double diagonal = 0.0; ///< length of the bounds' diagonal
     tools::View view;      ///< camera of the primary rays
     std::string view_text; ///< tools::describe(view)
 };
 
-/// Loads options.scene (or makes the default scene) and picks its view. Throws kdpack::Error
-/// for an unreadable mesh or a malformed --camera (the latter before loading anything).
+/// Loads options.scene (or makes the default scene), picks its view, then adds the --floor. Throws
+/// kdpack::Error for an unreadable mesh or a malformed --camera (the latter before loading
+/// anything).
 BenchScene setup_scene(const Options& options, const Progress& progress);
 
 } // namespace kdpack::bench

@@ -27,6 +27,14 @@ if(KDPACK_BUILD_BENCHMARKS AND KDPACK_WITH_EMBREE AND KDPACK_WITH_TOOLS)
   kdpack_add_cli_test(bench_empty_scene EXIT 2 MATCH "--scene: empty path"
                       NO_MATCH "scene: (generating|loading)" LABELS "bench;fast"
                       COMMAND ${bench} --scene=)
+  foreach(floor -1 1e31)
+    kdpack_add_cli_test(bench_bad_floor_${floor} EXIT 2 MATCH "--floor must be a half-size"
+                        NO_MATCH "scene: (generating|loading)" LABELS "bench;fast"
+                        COMMAND ${bench} --floor=${floor})
+  endforeach()
+  kdpack_add_cli_test(bench_bad_floor_text EXIT 2 MATCH "abc.*failed to parse"
+                      NO_MATCH "scene: (generating|loading)" LABELS "bench;fast"
+                      COMMAND ${bench} --floor=abc)
 endif()
 
 # The kd-tree micro-benchmarks validate before they time; run the small ones once so that a
