@@ -14,7 +14,7 @@ option(KDPACK_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
 option(KDPACK_BUILD_BENCHMARKS "Build benchmarks and the kdpack-bench driver" ${PROJECT_IS_TOP_LEVEL})
 option(KDPACK_BUILD_EXAMPLES "Build the examples" ${PROJECT_IS_TOP_LEVEL})
 option(KDPACK_WITH_EMBREE "Build the Embree comparison (tests, benchmarks, examples)" ON)
-option(KDPACK_WITH_TOOLS "Build the scene loaders and tool support (assimp, zlib)" ON)
+option(KDPACK_WITH_TOOLS "Build the tools layer (examples/tools: loaders, scenes, cameras; assimp, zlib)" ON)
 option(KDPACK_BUILD_FUZZERS "Build the libFuzzer targets in tests/fuzz (clang only; make fuzz)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
@@ -33,12 +33,13 @@ include(KdpackIsa)
 add_subdirectory(kernels)
 add_subdirectory(accel)
 
-# Scene loaders, procedural scenes, cameras and the Embree adapter: shared by tests,
-# benchmarks and examples, never by the core library.
+# The tools layer (examples/tools, kdpack::tools): scene loaders, procedural scenes, cameras,
+# workloads and the Embree adapter. The example renderer is its first user; benchmarks, tests
+# and fuzzers use it from there. The core library never links it.
 if(KDPACK_WITH_TOOLS AND (KDPACK_BUILD_TESTS OR KDPACK_BUILD_BENCHMARKS OR KDPACK_BUILD_EXAMPLES
                           OR KDPACK_BUILD_FUZZERS)
-   AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/support/CMakeLists.txt)
-  add_subdirectory(benchmarks/support)
+   AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/examples/tools/CMakeLists.txt)
+  add_subdirectory(examples/tools)
 endif()
 
 if(KDPACK_BUILD_TESTS)

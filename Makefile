@@ -4,7 +4,7 @@
 # Reliability targets (docs/robustness.md, "Sanitizers, static analysis and fuzzing"):
 #   make sanitize  build with ASan + UBSan in build-asan and run the sanitizer test subset
 #   make tsan      build the concurrency tests with ThreadSanitizer in build-tsan and run them
-#   make lint      clang-tidy (.clang-tidy) on the library and support sources; fails on any finding
+#   make lint      clang-tidy (.clang-tidy) on the library and tools sources; fails on any finding
 #   make fuzz      build the libFuzzer targets (clang) in build-fuzz and run each FUZZ_SECONDS
 #   make fuzz-smoke  the same build, each target only replays its committed seed corpus
 #   make vectorization-check  ctest -L vectorization with VECTORIZATION_CXX (default clang++-14)
@@ -76,10 +76,10 @@ tsan: deps
 	  taskset -c 0 ctest --test-dir $(TSAN_BUILD) --output-on-failure -L concurrency
 
 # clang-tidy needs only a configured tree (compile_commands.json), not a build. The files are
-# the library's and the support library's sources; their headers are checked through them
+# the library's and the tools layer's sources; their headers are checked through them
 # (HeaderFilterRegex in .clang-tidy).
 LINT_BUILD ?= build-lint
-LINT_SOURCES = $(shell git ls-files 'kernels/src/*.cpp' 'accel/src/*.cpp' 'benchmarks/support/src/*.cpp')
+LINT_SOURCES = $(shell git ls-files 'kernels/src/*.cpp' 'accel/src/*.cpp' 'examples/tools/src/*.cpp')
 
 lint:
 	bash cmake/install-deps.sh lint

@@ -15,19 +15,19 @@ if(KDPACK_BUILD_TESTS)
 endif()
 
 # kd-tree build statistics, cost-constant comparisons and build scaling (docs/kdtree.md).
-if(TARGET kdpack_support)
+if(TARGET kdpack_tools)
   add_executable(kdpack-build-stats kd_build_stats.cpp)
-  target_link_libraries(kdpack-build-stats PRIVATE kdpack::kdpack kdpack::support cxxopts::cxxopts
+  target_link_libraries(kdpack-build-stats PRIVATE kdpack::kdpack kdpack::tools cxxopts::cxxopts
                         kdpack_warnings)
   # Packet traversal counters and single-thread speeds per mode (docs/traversal.md).
   add_executable(kdpack-traversal-stats traversal_stats.cpp)
-  target_link_libraries(kdpack-traversal-stats PRIVATE kdpack::kdpack kdpack::support
+  target_link_libraries(kdpack-traversal-stats PRIVATE kdpack::kdpack kdpack::tools
                         cxxopts::cxxopts kdpack_warnings)
 endif()
 
 # kdpack-bench: kdpack against Embree 3 on the same rays (docs/benchmarks.md). The driver's
 # pieces form a library so that tests/bench can test them.
-if(KDPACK_WITH_EMBREE AND TARGET kdpack_support)
+if(KDPACK_WITH_EMBREE AND TARGET kdpack_tools)
   find_package(embree 3.13 CONFIG REQUIRED)
   find_library(KDPACK_STB_LIBRARY stb REQUIRED)
   add_library(kdpack_bench_driver STATIC
@@ -50,7 +50,7 @@ if(KDPACK_WITH_EMBREE AND TARGET kdpack_support)
     kdpack_bench/workloads.cpp
   )
   target_include_directories(kdpack_bench_driver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/kdpack_bench)
-  target_link_libraries(kdpack_bench_driver PUBLIC kdpack::kdpack kdpack::support embree
+  target_link_libraries(kdpack_bench_driver PUBLIC kdpack::kdpack kdpack::tools embree
                         cxxopts::cxxopts ${KDPACK_STB_LIBRARY} PRIVATE kdpack_warnings)
   add_executable(kdpack-bench kdpack_bench/main.cpp)
   target_link_libraries(kdpack-bench PRIVATE kdpack_bench_driver kdpack_warnings)

@@ -79,8 +79,8 @@ std::optional<Options> parse(int argc, char** argv) {
     return o;
 }
 
-/// Primary rays of a size x size image from support's per-scene view table, grouped as
-/// W-ray pixel blocks (W = 1, 4, 8, 16: 1x1, 2x2, 4x2, 4x4) in row-major block order, so
+/// Primary rays of a size x size image from the tools layer's per-scene view table, grouped
+/// as W-ray pixel blocks (W = 1, 4, 8, 16: 1x1, 2x2, 4x2, 4x4) in row-major block order, so
 /// consecutive runs of W are packets. W = 64: 8x8 blocks in row-major order, each as its
 /// four 4x4 packets in Morton order (runs of 64 are the group queries' groups).
 std::vector<Ray> primary_rays(const tools::View& view, int size, int w) {

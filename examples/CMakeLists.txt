@@ -5,7 +5,7 @@ add_executable(kdpack-minimal minimal.cpp)
 target_link_libraries(kdpack-minimal PRIVATE kdpack::kdpack kdpack_warnings)
 
 # kdpack-render: AO + point-light renderer, kdpack or Embree backend, debug views, PNG output.
-if(KDPACK_WITH_TOOLS AND KDPACK_WITH_EMBREE AND TARGET kdpack_support)
+if(KDPACK_WITH_TOOLS AND KDPACK_WITH_EMBREE AND TARGET kdpack_tools)
   find_package(cxxopts CONFIG REQUIRED)
   find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
   find_library(STB_LIBRARY stb REQUIRED) # libstb-dev: the library holds the implementations
@@ -22,6 +22,6 @@ if(KDPACK_WITH_TOOLS AND KDPACK_WITH_EMBREE AND TARGET kdpack_support)
     render/progress.cpp
   )
   target_include_directories(kdpack-render PRIVATE ${STB_INCLUDE_DIR})
-  target_link_libraries(kdpack-render PRIVATE kdpack::kdpack kdpack::support cxxopts::cxxopts
+  target_link_libraries(kdpack-render PRIVATE kdpack::kdpack kdpack::tools cxxopts::cxxopts
                         ${STB_LIBRARY} kdpack_warnings)
 endif()

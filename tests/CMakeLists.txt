@@ -37,7 +37,7 @@ endfunction()
 
 # support/ tests the tools layer itself; other folders guard their few tests that use it.
 set(areas kernels simd accel reliability package examples bench)
-if(TARGET kdpack_support)
+if(TARGET kdpack_tools)
   list(APPEND areas support)
 endif()
 foreach(area ${areas})

@@ -30,7 +30,7 @@ std::optional<Options> parse_options(int argc, char** argv) {
         ("workload", "comma-separated subset of primary,shadow,ao,diffuse (default: all)",
          cxxopts::value<std::vector<std::string>>())
         ("camera", "eye, look-at point and vertical fov in degrees: ex,ey,ez,lx,ly,lz,fov "
-                   "(default: the scene's entry in the support library's view table)",
+                   "(default: the scene's entry in the tools layer's view table)",
          cxxopts::value<std::string>())
         ("width", "image width of the primary rays", cxxopts::value(o.width))
         ("height", "image height of the primary rays", cxxopts::value(o.height))

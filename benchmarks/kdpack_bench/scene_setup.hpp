@@ -1,5 +1,5 @@
 // The scene of a run: its triangles (a file or the built-in procedural scene) and the view of
-// the primary rays (the scene's entry in the support library's view table, or --camera).
+// the primary rays (the scene's entry in the tools layer's view table, or --camera).
 #pragma once
 
 #include <string>

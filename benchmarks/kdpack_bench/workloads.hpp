@@ -2,7 +2,7 @@
 // primary (camera, closest hit), shadow (primary hit -> point light, any hit), ao (8 cosine
 // rays per primary hit within 5 % of the scene diagonal, any hit), diffuse (1 cosine ray per
 // primary hit, closest hit, unbounded). The camera and the secondary generators are the
-// support library's (kdpack_tools/camera.hpp, workloads.hpp), shared with kdpack-render and
+// tools layer's (kdpack_tools/camera.hpp, workloads.hpp), shared with kdpack-render and
 // kdpack-traversal-stats; only the primary rays' order (pixel_order.hpp) is the driver's. Rays
 // are cleaned for Embree once (its Debian build asserts on NaN/Inf and tnear < 0), so both
 // engines see exactly the same rays.

@@ -1,4 +1,4 @@
-// Embree 3 as a render backend, through the support library's adapter (kdpack_tools/
+// Embree 3 as a render backend, through the tools layer's adapter (kdpack_tools/
 // embree_scene.hpp), tracing exactly the rays kdpack gets: rtcIntersect16 on the primary
 // packets (coherent context) and rtcOccluded1M on the shadow/AO stream (incoherent).
 // The renderer's rays are valid by construction (finite origins and directions, tmin = 0),

@@ -5,12 +5,12 @@ kdpack_add_test(kd_node_test SOURCES kd_node_test.cpp LIBS kdpack::accel LABELS 
 kdpack_add_test(kd_build_test SOURCES kd_build_test.cpp LIBS kdpack::accel
                 LABELS "accel;concurrency")
 kdpack_add_test(kd_traverse_test SOURCES kd_traverse_test.cpp LIBS kdpack::accel LABELS "accel")
-if(TARGET kdpack_support)
-  kdpack_add_test(kd_scenes_test SOURCES kd_scenes_test.cpp LIBS kdpack::accel kdpack::support
+if(TARGET kdpack_tools)
+  kdpack_add_test(kd_scenes_test SOURCES kd_scenes_test.cpp LIBS kdpack::accel kdpack::tools
                   LABELS "accel;scenes")
-  kdpack_add_test(packet_test SOURCES packet_test.cpp LIBS kdpack::accel kdpack::support
+  kdpack_add_test(packet_test SOURCES packet_test.cpp LIBS kdpack::accel kdpack::tools
                   LABELS "accel")
-  kdpack_add_test(group_test SOURCES group_test.cpp LIBS kdpack::accel kdpack::support
+  kdpack_add_test(group_test SOURCES group_test.cpp LIBS kdpack::accel kdpack::tools
                   LABELS "accel")
 endif()
 kdpack_add_test(scene_test SOURCES scene_test.cpp LIBS kdpack::accel

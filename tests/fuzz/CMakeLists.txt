@@ -18,13 +18,13 @@ endfunction()
 kdpack_add_fuzzer(fuzz_scene_build SOURCES fuzz_scene_build.cpp LIBS kdpack::kdpack)
 
 # One executable per loader format; KDPACK_FUZZ_FORMAT indexes kFormats in the source.
-if(TARGET kdpack::support)
+if(TARGET kdpack::tools)
   set(format 0)
   foreach(name ply off obj gltf glb)
-    kdpack_add_fuzzer(fuzz_${name} SOURCES fuzz_load_mesh.cpp LIBS kdpack::support
+    kdpack_add_fuzzer(fuzz_${name} SOURCES fuzz_load_mesh.cpp LIBS kdpack::tools
                       DEFINITIONS KDPACK_FUZZ_FORMAT=${format})
     math(EXPR format "${format} + 1")
   endforeach()
-  kdpack_add_fuzzer(fuzz_gz SOURCES fuzz_load_mesh.cpp LIBS kdpack::support
+  kdpack_add_fuzzer(fuzz_gz SOURCES fuzz_load_mesh.cpp LIBS kdpack::tools
                     DEFINITIONS KDPACK_FUZZ_FORMAT=0 KDPACK_FUZZ_GZIP=1)
 endif()

@@ -10,8 +10,8 @@ kdpack_add_test(kd_robustness_test SOURCES kd_robustness_test.cpp LIBS kdpack::k
                 LABELS "reliability" TIMEOUT 300)
 kdpack_add_test(watertight_scene_test SOURCES watertight_scene_test.cpp LIBS kdpack::kdpack
                 LABELS "reliability" TIMEOUT 300)
-if(TARGET kdpack_support)
-  kdpack_add_test(memory_limit_test SOURCES memory_limit_test.cpp LIBS kdpack::kdpack kdpack::support
+if(TARGET kdpack_tools)
+  kdpack_add_test(memory_limit_test SOURCES memory_limit_test.cpp LIBS kdpack::kdpack kdpack::tools
                   LABELS "reliability;fast")
 endif()
 kdpack_add_test(floor_test SOURCES floor_test.cpp LIBS kdpack::kdpack TBB::tbb

@@ -1,24 +1,24 @@
 find_package(ZLIB REQUIRED)
 
-kdpack_add_test(mesh_io_test SOURCES mesh_io_test.cpp LIBS kdpack::support ZLIB::ZLIB
+kdpack_add_test(mesh_io_test SOURCES mesh_io_test.cpp LIBS kdpack::tools ZLIB::ZLIB
                 LABELS "support;fast")
 # Gzip bombs, lying counts and memory limits; each load in a forked child whose peak memory
 # is measured on its own.
-kdpack_add_test(mesh_io_limits_test SOURCES mesh_io_limits_test.cpp LIBS kdpack::support
+kdpack_add_test(mesh_io_limits_test SOURCES mesh_io_limits_test.cpp LIBS kdpack::tools
                 ZLIB::ZLIB LABELS "support;fast")
-kdpack_add_test(shared_scenes_test SOURCES shared_scenes_test.cpp LIBS kdpack::support
+kdpack_add_test(shared_scenes_test SOURCES shared_scenes_test.cpp LIBS kdpack::tools
                 LABELS "support;fast")
-kdpack_add_test(procedural_test SOURCES procedural_test.cpp LIBS kdpack::support
+kdpack_add_test(procedural_test SOURCES procedural_test.cpp LIBS kdpack::tools
                 LABELS "support;fast")
-kdpack_add_test(embree_ray_test SOURCES embree_ray_test.cpp LIBS kdpack::support
+kdpack_add_test(embree_ray_test SOURCES embree_ray_test.cpp LIBS kdpack::tools
                 LABELS "support;fast")
 if(KDPACK_WITH_EMBREE)
-  kdpack_add_test(embree_scene_test SOURCES embree_scene_test.cpp LIBS kdpack::support
+  kdpack_add_test(embree_scene_test SOURCES embree_scene_test.cpp LIBS kdpack::tools
                   LABELS "support;fast")
 endif()
-kdpack_add_test(parallel_test SOURCES parallel_test.cpp LIBS kdpack::support
+kdpack_add_test(parallel_test SOURCES parallel_test.cpp LIBS kdpack::tools
                 LABELS "support;fast;concurrency")
-kdpack_add_test(camera_workloads_test SOURCES camera_workloads_test.cpp LIBS kdpack::support
+kdpack_add_test(camera_workloads_test SOURCES camera_workloads_test.cpp LIBS kdpack::tools
                 LABELS "support;fast")
 
 # kdpack-views' command line: --help, bad sizes and paths are exit status 2 with a message,

@@ -1,4 +1,4 @@
-// The assimp back end of load_mesh() (internal to kdpack::support).
+// The assimp back end of load_mesh() (internal to kdpack::tools).
 #pragma once
 
 #include <filesystem>

@@ -1,4 +1,4 @@
-// Reading a mesh file's bytes with bounded memory (internal to kdpack::support).
+// Reading a mesh file's bytes with bounded memory (internal to kdpack::tools).
 #pragma once
 
 #include <cstddef>

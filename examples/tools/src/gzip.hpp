@@ -1,4 +1,4 @@
-// In-memory gzip decompression for the mesh loaders (internal to kdpack::support).
+// In-memory gzip decompression for the mesh loaders (internal to kdpack::tools).
 #pragma once
 
 #include <zlib.h>

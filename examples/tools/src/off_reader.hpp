@@ -1,4 +1,4 @@
-// The OFF reader of load_mesh() (internal to kdpack::support).
+// The OFF reader of load_mesh() (internal to kdpack::tools).
 #pragma once
 
 #include <cstddef>

@@ -1,4 +1,4 @@
-// A tokenizer over in-memory text for the ASCII readers (internal to kdpack::support).
+// A tokenizer over in-memory text for the ASCII readers (internal to kdpack::tools).
 #pragma once
 
 #include <charconv>

@@ -1,4 +1,4 @@
-// Fan-splitting of polygons shared by the readers (internal to kdpack::support).
+// Fan-splitting of polygons shared by the readers (internal to kdpack::tools).
 #pragma once
 
 #include <cstddef>

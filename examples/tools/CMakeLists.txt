@@ -1,9 +1,9 @@
-# kdpack::support: scene loading, procedural scenes, cameras, ray workloads and the Embree
+# kdpack::tools: scene loading, procedural scenes, cameras, ray workloads and the Embree
 # adapter. Used by tests, benchmarks and examples; the core library never links it.
 find_package(assimp CONFIG REQUIRED)
 find_package(ZLIB REQUIRED)
 
-add_library(kdpack_support STATIC
+add_library(kdpack_tools STATIC
   src/content.cpp
   src/gzip.cpp
   src/mesh_io.cpp
@@ -15,10 +15,10 @@ add_library(kdpack_support STATIC
   src/camera.cpp
   src/workloads.cpp
 )
-add_library(kdpack::support ALIAS kdpack_support)
-target_include_directories(kdpack_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+add_library(kdpack::tools ALIAS kdpack_tools)
+target_include_directories(kdpack_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(kdpack_support PUBLIC kdpack::internal TBB::tbb PRIVATE assimp::assimp ZLIB::ZLIB
+target_link_libraries(kdpack_tools PUBLIC kdpack::internal TBB::tbb PRIVATE assimp::assimp ZLIB::ZLIB
                       kdpack_warnings)
 # shared_scene() falls back to <source>/../shared/scenes/ply when KDPACK_SCENES_DIR is unset.
 set_source_files_properties(src/mesh_io.cpp PROPERTIES
@@ -27,9 +27,9 @@ set_source_files_properties(src/mesh_io.cpp PROPERTIES
 # The Embree 3 baseline adapter.
 if(KDPACK_WITH_EMBREE)
   find_package(embree 3.13 CONFIG REQUIRED)
-  target_sources(kdpack_support PRIVATE src/embree_scene.cpp)
-  target_link_libraries(kdpack_support PUBLIC embree)
-  target_compile_definitions(kdpack_support PUBLIC KDPACK_HAS_EMBREE=1)
+  target_sources(kdpack_tools PRIVATE src/embree_scene.cpp)
+  target_link_libraries(kdpack_tools PUBLIC embree)
+  target_compile_definitions(kdpack_tools PUBLIC KDPACK_HAS_EMBREE=1)
 endif()
 
 # kdpack-views: depth-shaded PNGs of the camera table's views, to check them by eye.
@@ -38,7 +38,7 @@ find_path(KDPACK_STB_INCLUDE_DIR stb/stb_image_write.h REQUIRED)
 find_library(KDPACK_STB_LIBRARY stb REQUIRED) # libstb-dev: the library holds the implementations
 add_executable(kdpack-views tools/kdpack_views.cpp)
 target_include_directories(kdpack-views PRIVATE ${KDPACK_STB_INCLUDE_DIR})
-target_link_libraries(kdpack-views PRIVATE kdpack_support cxxopts::cxxopts ${KDPACK_STB_LIBRARY}
+target_link_libraries(kdpack-views PRIVATE kdpack_tools cxxopts::cxxopts ${KDPACK_STB_LIBRARY}
                       kdpack_warnings)
 # cxxopts parses with std::regex, whose libstdc++ 12 code GCC 12 reports as maybe-uninitialized
 # once built with -fsanitize=address (make sanitize): a false positive in the standard library.

@@ -1,4 +1,4 @@
-// The PLY reader of load_mesh() (internal to kdpack::support).
+// The PLY reader of load_mesh() (internal to kdpack::tools).
 #pragma once
 
 #include <cstddef>

@@ -1,4 +1,4 @@
-// Allocations sized by a file (internal to kdpack::support): an allocation failure becomes a
+// Allocations sized by a file (internal to kdpack::tools): an allocation failure becomes a
 // kdpack::Error that names the file and the bytes asked for, instead of a bare std::bad_alloc
 // that says neither.
 #pragma once
