@@ -42,18 +42,22 @@ if(KDPACK_WITH_TOOLS AND (KDPACK_BUILD_TESTS OR KDPACK_BUILD_BENCHMARKS OR KDPAC
   add_subdirectory(examples/tools)
 endif()
 
+# Programs before tests: the tests of a program's command line exist only if its target does
+# (if(TARGET ...) is evaluated as tests/ is read).
 if(KDPACK_BUILD_TESTS)
   enable_testing()
-  add_subdirectory(tests)
-endif()
-if(KDPACK_BUILD_FUZZERS)
-  add_subdirectory(tests/fuzz)
 endif()
 if(KDPACK_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
 if(KDPACK_BUILD_EXAMPLES AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/examples/CMakeLists.txt)
   add_subdirectory(examples)
+endif()
+if(KDPACK_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(KDPACK_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
 
 include(KdpackInstall)

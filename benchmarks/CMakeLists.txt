@@ -23,6 +23,21 @@ if(TARGET kdpack_tools)
   add_executable(kdpack-traversal-stats traversal_stats.cpp)
   target_link_libraries(kdpack-traversal-stats PRIVATE kdpack::kdpack kdpack::tools
                         cxxopts::cxxopts kdpack_warnings)
+
+  # kdpack-views: grey PNGs of the camera table's views, to check the benchmark cameras by eye
+  # (docs/scenes.md). Its command line is tested in tests/tools.
+  find_path(KDPACK_STB_INCLUDE_DIR stb/stb_image_write.h REQUIRED)
+  find_library(KDPACK_STB_LIBRARY stb REQUIRED) # libstb-dev: the library holds the implementations
+  add_executable(kdpack-views kdpack_views.cpp)
+  target_include_directories(kdpack-views PRIVATE ${KDPACK_STB_INCLUDE_DIR})
+  target_link_libraries(kdpack-views PRIVATE kdpack::tools cxxopts::cxxopts ${KDPACK_STB_LIBRARY}
+                        kdpack_warnings)
+  # cxxopts parses with std::regex, whose libstdc++ 12 code GCC 12 reports as
+  # maybe-uninitialized once built with -fsanitize=address: a false positive in the standard
+  # library.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_FLAGS MATCHES "-fsanitize=address")
+    target_compile_options(kdpack-views PRIVATE -Wno-maybe-uninitialized)
+  endif()
 endif()
 
 # kdpack-bench: kdpack against Embree 3 on the same rays (docs/benchmarks.md). The driver's

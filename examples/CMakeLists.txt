@@ -1,4 +1,6 @@
 # Examples of embedding kdpack: the README's minimal program and the kdpack-render renderer.
+# tools/ (the tools layer) is added by the top-level CMakeLists.txt: benchmarks and tests use
+# it without the examples.
 
 # minimal.cpp is also compiled and run by tests/examples, which checks what it prints.
 add_executable(kdpack-minimal minimal.cpp)

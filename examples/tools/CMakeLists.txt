@@ -31,17 +31,3 @@ if(KDPACK_WITH_EMBREE)
   target_link_libraries(kdpack_tools PUBLIC embree)
   target_compile_definitions(kdpack_tools PUBLIC KDPACK_HAS_EMBREE=1)
 endif()
-
-# kdpack-views: depth-shaded PNGs of the camera table's views, to check them by eye.
-find_package(cxxopts CONFIG REQUIRED)
-find_path(KDPACK_STB_INCLUDE_DIR stb/stb_image_write.h REQUIRED)
-find_library(KDPACK_STB_LIBRARY stb REQUIRED) # libstb-dev: the library holds the implementations
-add_executable(kdpack-views tools/kdpack_views.cpp)
-target_include_directories(kdpack-views PRIVATE ${KDPACK_STB_INCLUDE_DIR})
-target_link_libraries(kdpack-views PRIVATE kdpack_tools cxxopts::cxxopts ${KDPACK_STB_LIBRARY}
-                      kdpack_warnings)
-# cxxopts parses with std::regex, whose libstdc++ 12 code GCC 12 reports as maybe-uninitialized
-# once built with -fsanitize=address (make sanitize): a false positive in the standard library.
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_FLAGS MATCHES "-fsanitize=address")
-  target_compile_options(kdpack-views PRIVATE -Wno-maybe-uninitialized)
-endif()
