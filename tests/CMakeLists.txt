@@ -35,10 +35,11 @@ function(kdpack_add_cli_test name)
                        ENVIRONMENT "KDPACK_SCENES_DIR=${KDPACK_SCENES_DIR}")
 endfunction()
 
-# support/ tests the tools layer itself; other folders guard their few tests that use it.
+# tools/ tests the tools layer itself (label tools); other folders guard their few tests that
+# use it.
 set(areas kernels simd accel reliability package examples bench)
 if(TARGET kdpack_tools)
-  list(APPEND areas support)
+  list(APPEND areas tools)
 endif()
 foreach(area ${areas})
   add_subdirectory(${area})
