@@ -107,7 +107,7 @@ void render(const tools::Mesh& mesh, const std::filesystem::path& out, int size,
     const auto pixels = static_cast<std::size_t>(size);
     std::vector<Ray> rays = camera.primary_rays(pixels, pixels);
     std::vector<Hit> hits(rays.size());
-    parallel_for_tiles(rays.size(), 1024, 2, [&](std::size_t b, std::size_t e) {
+    tools::parallel_for_tiles(rays.size(), 1024, 2, [&](std::size_t b, std::size_t e) {
         for (std::size_t i = b; i < e; ++i) {
             Ray r = rays[i];
             scene.intersect(r, hits[i]);

@@ -7,7 +7,7 @@ namespace kdpack::bench {
 
 void run_mode(const TraceMode& mode, std::span<const Ray> rays, TraceResults& out, int threads,
               std::size_t tile) {
-    parallel_for_tiles(rays.size(), tile, threads, [&](std::size_t begin, std::size_t end) {
+    tools::parallel_for_tiles(rays.size(), tile, threads, [&](std::size_t begin, std::size_t end) {
         tools::enable_ftz_daz(); // per tile: cheap, and covers whichever thread runs it
         mode.trace_tile(rays, out, begin, end);
     });

@@ -20,7 +20,7 @@ std::vector<Hit> trace_reference_hits(const EmbreeEngine& embree, std::span<cons
                                       int threads, std::size_t tile) {
     std::vector<Hit> hits(rays.size());
     const tools::EmbreeScene& reference = embree.robust_high();
-    parallel_for_tiles(rays.size(), tile, threads, [&](std::size_t begin, std::size_t end) {
+    tools::parallel_for_tiles(rays.size(), tile, threads, [&](std::size_t begin, std::size_t end) {
         tools::enable_ftz_daz();
         for (std::size_t i = begin; i < end; ++i) {
             Ray ray = rays[i];

@@ -28,7 +28,7 @@ Image render_step_heat_map(const Scene& scene, const RenderJob& job, StepSummary
     const auto start = std::chrono::steady_clock::now();
     std::vector<std::uint64_t> steps(std::size_t(job.width) * job.height);
     const tools::PinholeCamera camera(job.view, float(job.width) / float(job.height));
-    kdpack::parallel_for_tiles(
+    tools::parallel_for_tiles(
         std::size_t(job.height), 1, job.threads, [&](std::size_t y0, std::size_t y1) {
             for (std::size_t y = y0; y < y1; ++y)
                 for (int x = 0; x < job.width; ++x) {

@@ -207,7 +207,7 @@ RenderResult render(const RenderJob& job, const TraceBackend& backend, bool show
     const auto start = std::chrono::steady_clock::now();
     // Work items are rows of tiles: enough of them to balance two threads, few enough that
     // each item's scratch buffers are allocated rarely.
-    kdpack::parallel_for_tiles(
+    tools::parallel_for_tiles(
         std::size_t(tiles_x) * tiles_y, tiles_x, job.threads,
         [&](std::size_t begin, std::size_t end) {
             tools::enable_ftz_daz(); // both backends trace with denormals flushed (Embree's advice)

@@ -1,5 +1,5 @@
 // The render loop: the image is cut into 16 x 16 pixel tiles spread over the threads
-// (kdpack::parallel_for_tiles). Per tile and per sample: 16 primary packets of 4 x 4 pixels
+// (tools::parallel_for_tiles). Per tile and per sample: 16 primary packets of 4 x 4 pixels
 // through TraceBackend::intersect, then every shadow and AO ray of the tile as one stream
 // through TraceBackend::occluded, then shading.
 #pragma once

@@ -14,7 +14,7 @@
 #include "kdpack/error.hpp"
 #include "kdpack_tools/parallel.hpp"
 
-namespace kdpack {
+namespace kdpack::tools {
 namespace {
 
 TEST(ParallelForTiles, CoversEveryIndexOnceWithTheGivenTiles) {
@@ -96,4 +96,4 @@ TEST(ParallelForTiles, BodyExceptionsPropagateAndBadArgumentsThrow) {
 }
 
 } // namespace
-} // namespace kdpack
+} // namespace kdpack::tools

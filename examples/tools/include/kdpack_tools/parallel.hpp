@@ -14,9 +14,9 @@
 #include "arena_threads.hpp"
 #include "kdpack/error.hpp"
 
-namespace kdpack {
+namespace kdpack::tools {
 
-using detail::arena_threads;
+using kdpack::detail::arena_threads;
 
 /// Calls body(begin, end) for the tiles [0, tile), [tile, 2 tile), ... covering [0, count)
 /// (the last one may be shorter), each exactly once.
@@ -59,4 +59,4 @@ void parallel_for_tiles(std::size_t count, std::size_t tile, int threads, Body&&
     });
 }
 
-} // namespace kdpack
+} // namespace kdpack::tools
