@@ -26,12 +26,8 @@ if(TARGET kdpack_tools)
 
   # kdpack-views: grey PNGs of the camera table's views, to check the benchmark cameras by eye
   # (docs/scenes.md). Its command line is tested in tests/tools.
-  find_path(KDPACK_STB_INCLUDE_DIR stb/stb_image_write.h REQUIRED)
-  find_library(KDPACK_STB_LIBRARY stb REQUIRED) # libstb-dev: the library holds the implementations
   add_executable(kdpack-views kdpack_views.cpp)
-  target_include_directories(kdpack-views PRIVATE ${KDPACK_STB_INCLUDE_DIR})
-  target_link_libraries(kdpack-views PRIVATE kdpack::tools cxxopts::cxxopts ${KDPACK_STB_LIBRARY}
-                        kdpack_warnings)
+  target_link_libraries(kdpack-views PRIVATE kdpack::tools cxxopts::cxxopts kdpack_warnings)
   # cxxopts parses with std::regex, whose libstdc++ 12 code GCC 12 reports as
   # maybe-uninitialized once built with -fsanitize=address: a false positive in the standard
   # library.
@@ -44,7 +40,6 @@ endif()
 # pieces form a library so that tests/bench can test them.
 if(KDPACK_WITH_EMBREE AND TARGET kdpack_tools)
   find_package(embree 3.13 CONFIG REQUIRED)
-  find_library(KDPACK_STB_LIBRARY stb REQUIRED)
   add_library(kdpack_bench_driver STATIC
     kdpack_bench/agreement.cpp
     kdpack_bench/embree_build.cpp
@@ -66,7 +61,7 @@ if(KDPACK_WITH_EMBREE AND TARGET kdpack_tools)
   )
   target_include_directories(kdpack_bench_driver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/kdpack_bench)
   target_link_libraries(kdpack_bench_driver PUBLIC kdpack::kdpack kdpack::tools embree
-                        cxxopts::cxxopts ${KDPACK_STB_LIBRARY} PRIVATE kdpack_warnings)
+                        cxxopts::cxxopts PRIVATE kdpack_warnings)
   add_executable(kdpack-bench kdpack_bench/main.cpp)
   target_link_libraries(kdpack-bench PRIVATE kdpack_bench_driver kdpack_warnings)
   # kd-tree build per scene size and traversal per ray class, validated before timing.

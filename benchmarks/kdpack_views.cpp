@@ -6,10 +6,9 @@
 // rendered, from its table view or from CAMERA ("ex,ey,ez,lx,ly,lz,fov", as --camera of
 // kdpack-bench). Exit status: 0 done, 1 a scene failed to load or render, 2 a bad argument
 // (also an OUT_DIR that cannot be written, checked before any work).
-#include <stb/stb_image_write.h> // the implementation is in libstb (Debian's libstb-dev)
-
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -25,6 +24,7 @@
 #include "kdpack_tools/mesh_io.hpp"
 #include "kdpack_tools/output_files.hpp"
 #include "kdpack_tools/parallel.hpp"
+#include "kdpack_tools/png.hpp"
 #include "kdpack_tools/procedural.hpp"
 #include "kdpack_tools/workloads.hpp"
 
@@ -118,17 +118,16 @@ void render(const tools::Mesh& mesh, const std::filesystem::path& out, int size,
         if (h.valid()) t.push_back(h.t);
     std::sort(t.begin(), t.end());
     const float far = t.empty() ? 1.0f : t[t.size() * 98 / 100];
-    std::vector<unsigned char> grey(rays.size(), 0);
+    std::vector<std::uint8_t> grey(rays.size(), 0);
     for (std::size_t i = 0; i < rays.size(); ++i) {
         if (!hits[i].valid()) continue;
         const Vec3 n = tools::unit_normal(mesh.view(), hits[i].prim);
         const float facing = std::fabs(dot(n, rays[i].direction));
         const float fog = 1.0f - 0.7f * std::min(hits[i].t / far, 1.0f);
-        grey[i] = static_cast<unsigned char>(std::lround(40.0f + 215.0f * facing * fog));
+        grey[i] = static_cast<std::uint8_t>(std::lround(40.0f + 215.0f * facing * fog));
     }
     const auto file = out / (mesh.name + ".png");
-    if (stbi_write_png(file.c_str(), size, size, 1, grey.data(), size) == 0)
-        throw std::runtime_error(file.string() + ": cannot write the PNG file");
+    tools::write_png(file, size, size, 1, grey);
     std::printf("%s: %s, %.1f %% of pixels hit -> %s\n", tools::describe(mesh).c_str(),
                 tools::describe(view).c_str(), 100.0 * t.size() / rays.size(), file.c_str());
 }

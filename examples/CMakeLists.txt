@@ -9,8 +9,6 @@ target_link_libraries(kdpack-minimal PRIVATE kdpack::kdpack kdpack_warnings)
 # kdpack-render: AO + point-light renderer, kdpack or Embree backend, debug views, PNG output.
 if(KDPACK_WITH_TOOLS AND KDPACK_WITH_EMBREE AND TARGET kdpack_tools)
   find_package(cxxopts CONFIG REQUIRED)
-  find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
-  find_library(STB_LIBRARY stb REQUIRED) # libstb-dev: the library holds the implementations
   add_executable(kdpack-render
     render/main.cpp
     render/options.cpp
@@ -19,11 +17,10 @@ if(KDPACK_WITH_TOOLS AND KDPACK_WITH_EMBREE AND TARGET kdpack_tools)
     render/kdpack_backend.cpp
     render/embree_backend.cpp
     render/debug_views.cpp
+    render/image.cpp
     render/image_diff.cpp
-    render/png_output.cpp
     render/progress.cpp
   )
-  target_include_directories(kdpack-render PRIVATE ${STB_INCLUDE_DIR})
   target_link_libraries(kdpack-render PRIVATE kdpack::kdpack kdpack::tools cxxopts::cxxopts
-                        ${STB_LIBRARY} kdpack_warnings)
+                        kdpack_warnings)
 endif()

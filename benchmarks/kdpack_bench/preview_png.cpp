@@ -3,11 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <stdexcept>
 #include <vector>
 
-#include <stb/stb_image_write.h>
-
+#include "kdpack_tools/png.hpp"
 #include "kdpack_tools/workloads.hpp"
 
 namespace kdpack::bench {
@@ -46,8 +44,7 @@ void write_preview_png(const std::string& path, int width, int height,
         px[1] = to_byte((0.5f + 0.5f * n.y) * shade);
         px[2] = to_byte((0.5f + 0.5f * n.z) * shade);
     }
-    if (stbi_write_png(path.c_str(), width, height, 3, rgb.data(), width * 3) == 0)
-        throw std::runtime_error("cannot write " + path);
+    tools::write_png(path, width, height, 3, rgb);
 }
 
 } // namespace kdpack::bench

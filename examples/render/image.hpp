@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <filesystem>
 #include <vector>
 
 namespace kdpack::render {
@@ -33,5 +34,9 @@ struct Image {
 /// 3 bytes per pixel as PNG files store them: clamped to [0, 1], sRGB-encoded if
 /// image.linear; NaN becomes 0.
 std::vector<std::uint8_t> encode_srgb8(const Image& image);
+
+/// Writes `image` as an 8-bit sRGB PNG (encode_srgb8, kdpack_tools/png.hpp). Throws
+/// std::runtime_error naming the path on failure.
+void write_png(const std::filesystem::path& path, const Image& image);
 
 } // namespace kdpack::render

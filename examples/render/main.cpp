@@ -18,7 +18,6 @@
 #include "kdpack_tools/procedural.hpp"
 #include "kdpack_tools/workloads.hpp"
 #include "options.hpp"
-#include "png_output.hpp"
 #include "render_loop.hpp"
 
 namespace kdpack::render {

@@ -1,7 +1,9 @@
-# kdpack::tools: scene loading, procedural scenes, cameras, ray workloads and the Embree
-# adapter. Used by tests, benchmarks and examples; the core library never links it.
+# kdpack::tools: scene loading, procedural scenes, cameras, ray workloads, PNG output and the
+# Embree adapter. Used by examples, benchmarks and tests; the core library never links it.
 find_package(assimp CONFIG REQUIRED)
 find_package(ZLIB REQUIRED)
+find_path(KDPACK_STB_INCLUDE_DIR stb/stb_image_write.h REQUIRED)
+find_library(KDPACK_STB_LIBRARY stb REQUIRED) # libstb-dev: the library holds the implementations
 
 add_library(kdpack_tools STATIC
   src/content.cpp
@@ -11,15 +13,16 @@ add_library(kdpack_tools STATIC
   src/assimp_import.cpp
   src/off_reader.cpp
   src/ply_reader.cpp
+  src/png.cpp
   src/procedural.cpp
   src/camera.cpp
   src/workloads.cpp
 )
 add_library(kdpack::tools ALIAS kdpack_tools)
 target_include_directories(kdpack_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${KDPACK_STB_INCLUDE_DIR})
 target_link_libraries(kdpack_tools PUBLIC kdpack::internal TBB::tbb PRIVATE assimp::assimp ZLIB::ZLIB
-                      kdpack_warnings)
+                      ${KDPACK_STB_LIBRARY} kdpack_warnings)
 # shared_scene() falls back to <source>/../shared/scenes/ply when KDPACK_SCENES_DIR is unset.
 set_source_files_properties(src/mesh_io.cpp PROPERTIES
   COMPILE_DEFINITIONS "KDPACK_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")

@@ -1,11 +1,9 @@
-#include "png_output.hpp"
+#include "image.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 
-// No STB_IMAGE_WRITE_IMPLEMENTATION: the shared library libstb.so already provides it.
-#include <stb_image_write.h>
+#include "kdpack_tools/png.hpp"
 
 namespace kdpack::render {
 
@@ -35,21 +33,8 @@ std::vector<std::uint8_t> encode_srgb8(const Image& image) {
 }
 
 void write_png(const std::filesystem::path& path, const Image& image) {
-    std::vector<std::uint8_t> bytes = encode_srgb8(image);
     // Grey images (every shaded render) are stored as one channel: a third of the size.
-    int channels = 3;
-    bool grey = true;
-    for (std::size_t i = 0; grey && i < bytes.size(); i += 3)
-        grey = bytes[i] == bytes[i + 1] && bytes[i] == bytes[i + 2];
-    if (grey) {
-        for (std::size_t i = 0; i < bytes.size() / 3; ++i)
-            bytes[i] = bytes[3 * i];
-        bytes.resize(bytes.size() / 3);
-        channels = 1;
-    }
-    if (stbi_write_png(path.c_str(), image.width, image.height, channels, bytes.data(),
-                       image.width * channels) == 0)
-        throw std::runtime_error(path.string() + ": cannot write the PNG file");
+    tools::write_rgb_png(path, image.width, image.height, encode_srgb8(image));
 }
 
 } // namespace kdpack::render
