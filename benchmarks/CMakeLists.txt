@@ -51,7 +51,6 @@ if(KDPACK_WITH_EMBREE AND TARGET kdpack_tools)
     kdpack_bench/options.cpp
     kdpack_bench/pixel_order.cpp
     kdpack_bench/preview_png.cpp
-    kdpack_bench/progress.cpp
     kdpack_bench/report.cpp
     kdpack_bench/scene_setup.cpp
     kdpack_bench/timing.cpp

@@ -33,6 +33,7 @@
 #include "kdpack_modes.hpp"
 #include "kdpack_tools/mesh_io.hpp"
 #include "kdpack_tools/procedural.hpp"
+#include "kdpack_tools/progress.hpp"
 #include "kdpack_tools/random.hpp"
 #include "scene_setup.hpp"
 #include "workload_bench.hpp"
@@ -112,15 +113,15 @@ struct TraceFixture {
         options.width = options.height = 256;
         if (const auto path = tools::shared_scene("conference.ply.gz"))
             options.scene = path->string();
-        const Progress quiet(true);
-        scene = setup_scene(options, quiet);
+        const tools::Progress silent(false);
+        scene = setup_scene(options, silent);
         for (std::size_t i = 0; i < std::size(kTraversalCosts); ++i) {
             SceneOptions scene_options;
             scene_options.build.threads = 2;
             scene_options.build.traversal_cost = kTraversalCosts[i];
             kdpack[i] = std::make_unique<Scene>(scene.mesh.view(), scene_options);
         }
-        embree.build_all(scene.mesh.view(), 1, quiet);
+        embree.build_all(scene.mesh.view(), 1, silent);
         const PrimaryWorkload primary = primary_workload(scene, options);
         const std::vector<Hit> primary_hits =
             trace_reference_hits(embree, primary.workload.rays, 2, 256);

@@ -19,7 +19,6 @@ if(KDPACK_WITH_TOOLS AND KDPACK_WITH_EMBREE AND TARGET kdpack_tools)
     render/debug_views.cpp
     render/image.cpp
     render/image_diff.cpp
-    render/progress.cpp
   )
   target_link_libraries(kdpack-render PRIVATE kdpack::kdpack kdpack::tools cxxopts::cxxopts
                         kdpack_warnings)

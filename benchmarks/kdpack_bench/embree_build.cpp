@@ -20,7 +20,7 @@ std::string config_name(tools::EmbreeQuality quality, tools::EmbreeFlags flags) 
 
 } // namespace
 
-void EmbreeEngine::build_all(const MeshView& mesh, int reps, const Progress& progress) {
+void EmbreeEngine::build_all(const MeshView& mesh, int reps, const tools::Progress& progress) {
     using tools::EmbreeFlags;
     using tools::EmbreeQuality;
     progress.step("embree: warm-up build");

@@ -10,7 +10,7 @@
 
 #include "kdpack/mesh.hpp"
 #include "kdpack_tools/embree_scene.hpp"
-#include "progress.hpp"
+#include "kdpack_tools/progress.hpp"
 #include "report.hpp"
 
 namespace kdpack::bench {
@@ -29,7 +29,7 @@ class EmbreeEngine {
 
     /// Builds and times HIGH/FAST, MEDIUM/FAST, HIGH/ROBUST and MEDIUM/ROBUST. Throws
     /// kdpack::Error if Embree reports an error.
-    void build_all(const MeshView& mesh, int reps, const Progress& progress);
+    void build_all(const MeshView& mesh, int reps, const tools::Progress& progress);
 
   private:
     tools::EmbreeDevice device_;

@@ -5,7 +5,7 @@
 namespace kdpack::bench {
 
 KdpackEngine build_kdpack(const MeshView& mesh, int trace_threads, int reps,
-                          const Progress& progress) {
+                          const tools::Progress& progress) {
     KdpackEngine engine;
     const auto build = [&](int threads) {
         SceneOptions options;

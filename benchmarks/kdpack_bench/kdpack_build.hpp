@@ -9,7 +9,7 @@
 
 #include "kdpack/mesh.hpp"
 #include "kdpack/scene.hpp"
-#include "progress.hpp"
+#include "kdpack_tools/progress.hpp"
 #include "report.hpp"
 
 namespace kdpack::bench {
@@ -25,6 +25,6 @@ struct KdpackEngine {
 
 /// kdpack builds of `mesh` with 1 and 2 threads; `trace_threads` selects the one kept.
 KdpackEngine build_kdpack(const MeshView& mesh, int trace_threads, int reps,
-                          const Progress& progress);
+                          const tools::Progress& progress);
 
 } // namespace kdpack::bench

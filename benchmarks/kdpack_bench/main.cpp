@@ -13,10 +13,10 @@
 
 #include "embree_build.hpp"
 #include "kdpack_build.hpp"
+#include "kdpack_tools/progress.hpp"
 #include "machine_info.hpp"
 #include "options.hpp"
 #include "preview_png.hpp"
-#include "progress.hpp"
 #include "report.hpp"
 #include "scene_setup.hpp"
 #include "workload_bench.hpp"
@@ -27,7 +27,7 @@ namespace kdpack::bench {
 namespace {
 
 int run(const Options& options, const std::string& command) {
-    const Progress progress(options.quiet);
+    const tools::Progress progress(!options.quiet);
     RunReport report;
     report.command = command;
     report.machine = cpu_model();

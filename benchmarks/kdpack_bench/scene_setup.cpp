@@ -18,7 +18,7 @@ std::string file_stem(const std::string& path) {
 
 } // namespace
 
-BenchScene setup_scene(const Options& options, const Progress& progress) {
+BenchScene setup_scene(const Options& options, const tools::Progress& progress) {
     BenchScene scene;
     // A malformed --camera is reported before the (possibly slow) scene load.
     const std::optional<tools::View> override_view =

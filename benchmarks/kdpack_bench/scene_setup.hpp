@@ -6,8 +6,8 @@
 
 #include "kdpack_tools/camera.hpp"
 #include "kdpack_tools/mesh_io.hpp"
+#include "kdpack_tools/progress.hpp"
 #include "options.hpp"
-#include "progress.hpp"
 
 namespace kdpack::bench {
 
@@ -22,6 +22,6 @@ struct BenchScene {
 
 /// Loads options.scene (or makes the default scene) and picks its view. Throws kdpack::Error
 /// for an unreadable mesh or a malformed --camera (the latter before loading anything).
-BenchScene setup_scene(const Options& options, const Progress& progress);
+BenchScene setup_scene(const Options& options, const tools::Progress& progress);
 
 } // namespace kdpack::bench

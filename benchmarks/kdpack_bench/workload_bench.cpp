@@ -32,7 +32,8 @@ std::vector<Hit> trace_reference_hits(const EmbreeEngine& embree, std::span<cons
 
 void bench_workload(const Workload& workload, const TraceResults& reference, const Scene& kdpack,
                     const Scene& kdpack_watertight, const EmbreeEngine& embree,
-                    const BenchSettings& settings, const Progress& progress, RunReport& report) {
+                    const BenchSettings& settings, const tools::Progress& progress,
+                    RunReport& report) {
     const bool closest = workload.closest_hit;
     std::vector<TraceMode> modes = kdpack_modes(kdpack, closest);
     for (TraceMode& m : kdpack_watertight_modes(kdpack_watertight, closest))

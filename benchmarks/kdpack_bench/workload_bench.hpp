@@ -7,8 +7,8 @@
 #include "agreement.hpp"
 #include "embree_build.hpp"
 #include "kdpack/scene.hpp"
+#include "kdpack_tools/progress.hpp"
 #include "options.hpp"
-#include "progress.hpp"
 #include "report.hpp"
 #include "workloads.hpp"
 
@@ -39,6 +39,7 @@ std::vector<Hit> trace_reference_hits(const EmbreeEngine& embree, std::span<cons
 /// the *-watertight modes.
 void bench_workload(const Workload& workload, const TraceResults& reference, const Scene& kdpack,
                     const Scene& kdpack_watertight, const EmbreeEngine& embree,
-                    const BenchSettings& settings, const Progress& progress, RunReport& report);
+                    const BenchSettings& settings, const tools::Progress& progress,
+                    RunReport& report);
 
 } // namespace kdpack::bench

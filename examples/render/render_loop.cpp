@@ -9,8 +9,8 @@
 
 #include "kdpack_tools/fp_mode.hpp"
 #include "kdpack_tools/parallel.hpp"
+#include "kdpack_tools/progress.hpp"
 #include "kdpack_tools/random.hpp"
-#include "progress.hpp"
 
 namespace kdpack::render {
 
@@ -202,7 +202,8 @@ RenderResult render(const RenderJob& job, const TraceBackend& backend, bool show
     const int tiles_x = (job.width + kTile - 1) / kTile;
     const int tiles_y = (job.height + kTile - 1) / kTile;
     const tools::PinholeCamera camera(job.view, float(job.width) / float(job.height));
-    Progress progress(std::string(backend.name()), std::size_t(tiles_x) * tiles_y, show_progress);
+    tools::Progress progress(std::string(backend.name()), std::size_t(tiles_x) * tiles_y,
+                             show_progress);
     std::atomic<std::uint64_t> primary{0}, secondary{0};
     const auto start = std::chrono::steady_clock::now();
     // Work items are rows of tiles: enough of them to balance two threads, few enough that

@@ -15,6 +15,7 @@ add_library(kdpack_tools STATIC
   src/ply_reader.cpp
   src/png.cpp
   src/procedural.cpp
+  src/progress.cpp
   src/camera.cpp
   src/workloads.cpp
 )

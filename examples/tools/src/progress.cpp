@@ -1,12 +1,12 @@
-#include "progress.hpp"
+#include "kdpack_tools/progress.hpp"
 
 #include <cstdio>
 #include <utility>
 
-namespace kdpack::render {
+namespace kdpack::tools {
 
 namespace {
-constexpr auto kQuietTime = std::chrono::seconds(1);           // shorter renders print nothing
+constexpr auto kQuietTime = std::chrono::seconds(1);           // shorter jobs draw no bar
 constexpr auto kRedrawPeriod = std::chrono::milliseconds(100); // at most 10 redraws/s
 constexpr int kBarWidth = 40;
 } // namespace
@@ -16,6 +16,12 @@ Progress::Progress(std::string label, std::size_t total, bool enabled)
 
 Progress::~Progress() {
     if (drawn_) std::fprintf(stderr, "\r%*s\r", kBarWidth + 40, "");
+}
+
+void Progress::step(const std::string& what) const {
+    if (!enabled_) return;
+    const double seconds = std::chrono::duration<double>(Clock::now() - start_).count();
+    std::fprintf(stderr, "[%7.1f s] %s\n", seconds, what.c_str());
 }
 
 void Progress::advance() {
@@ -41,4 +47,4 @@ void Progress::draw(std::size_t done) {
     drawn_ = true;
 }
 
-} // namespace kdpack::render
+} // namespace kdpack::tools
