@@ -49,7 +49,6 @@ if(KDPACK_WITH_EMBREE AND TARGET kdpack_tools)
     kdpack_bench/kdpack_modes.cpp
     kdpack_bench/machine_info.cpp
     kdpack_bench/options.cpp
-    kdpack_bench/pixel_order.cpp
     kdpack_bench/preview_png.cpp
     kdpack_bench/report.cpp
     kdpack_bench/scene_setup.cpp

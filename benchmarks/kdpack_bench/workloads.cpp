@@ -3,8 +3,8 @@
 #include <stdexcept>
 
 #include "kdpack_tools/embree_ray.hpp"
+#include "kdpack_tools/pixel_order.hpp"
 #include "kdpack_tools/workloads.hpp"
-#include "pixel_order.hpp"
 
 namespace kdpack::bench {
 
@@ -26,7 +26,7 @@ constexpr std::uint64_t kDiffuseSeed = 0x6b64706163646631ull;
 PrimaryWorkload primary_workload(const BenchScene& scene, const Options& options) {
     PrimaryWorkload p;
     p.workload = {"primary", true, true, {}};
-    p.pixel = tiled_pixel_order(options.width, options.height);
+    p.pixel = tools::tiled_pixel_order(options.width, options.height);
     const auto width = static_cast<std::size_t>(options.width);
     const auto height = static_cast<std::size_t>(options.height);
     const tools::PinholeCamera camera(scene.view, float(options.width) / float(options.height));

@@ -3,7 +3,7 @@
 // rays per primary hit within 5 % of the scene diagonal, any hit), diffuse (1 cosine ray per
 // primary hit, closest hit, unbounded). The camera and the secondary generators are the
 // tools layer's (kdpack_tools/camera.hpp, workloads.hpp), shared with kdpack-render and
-// kdpack-traversal-stats; only the primary rays' order (pixel_order.hpp) is the driver's. Rays
+// kdpack-traversal-stats, and so is the primary rays' order (kdpack_tools/pixel_order.hpp). Rays
 // are cleaned for Embree once (its Debian build asserts on NaN/Inf and tnear < 0), so both
 // engines see exactly the same rays.
 #pragma once
@@ -27,7 +27,8 @@ struct Workload {
     std::vector<Ray> rays;
 };
 
-/// Primary rays in tiled Morton pixel order (pixel_order.hpp); pixel[i] is ray i's pixel.
+/// Primary rays in tiled Morton pixel order (kdpack_tools/pixel_order.hpp); pixel[i] is ray i's
+/// pixel.
 struct PrimaryWorkload {
     Workload workload;
     std::vector<std::uint32_t> pixel;

@@ -9,6 +9,7 @@
 
 #include "kdpack_tools/fp_mode.hpp"
 #include "kdpack_tools/parallel.hpp"
+#include "kdpack_tools/pixel_order.hpp"
 #include "kdpack_tools/progress.hpp"
 #include "kdpack_tools/random.hpp"
 
@@ -23,14 +24,14 @@ constexpr int kPackets = kBlocksPerRow * kBlocksPerRow; // 16 packets per tile
 constexpr int kTilePixels = kTile * kTile;
 static_assert(kBlock * kBlock == kPacketWidth && kPackets == 16);
 
-// The 4 x 4 block of packet p inside its tile, in Morton order (bits of p: x0 y0 x1 y1), so
-// that every 4 consecutive packets are an 8 x 8 pixel block: the rays Scene's group query
-// traces as one (kdpack::kGroupRays).
+// The 4 x 4 block of packet p inside its tile, in Morton order, so that every 4 consecutive
+// packets are an 8 x 8 pixel block: the rays Scene's group query traces as one
+// (kdpack::kGroupRays).
 constexpr int block_x(int p) {
-    return ((p & 1) | ((p >> 1) & 2)) * kBlock;
+    return tools::morton_x(p) * kBlock;
 }
 constexpr int block_y(int p) {
-    return (((p >> 1) & 1) | ((p >> 2) & 2)) * kBlock;
+    return tools::morton_y(p) * kBlock;
 }
 
 // Seeds of the per-pixel random streams: one for the pixel jitter, one for the AO rays, so

@@ -10,6 +10,7 @@ add_library(kdpack_tools STATIC
   src/gzip.cpp
   src/mesh_io.cpp
   src/output_files.cpp
+  src/pixel_order.cpp
   src/assimp_import.cpp
   src/off_reader.cpp
   src/ply_reader.cpp

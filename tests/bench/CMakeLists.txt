@@ -1,8 +1,8 @@
-# kdpack-bench's own pieces (agreement rules, ray order, JSON writer) and a smoke run of the
+# kdpack-bench's own pieces (agreement rules, JSON writer) and a smoke run of the
 # whole driver with a JSON shape check. Only when the driver is built (benchmarks + Embree).
 if(KDPACK_BUILD_BENCHMARKS AND KDPACK_WITH_EMBREE AND KDPACK_WITH_TOOLS)
   kdpack_add_test(bench_driver_test
-                  SOURCES agreement_test.cpp json_writer_test.cpp pixel_order_test.cpp
+                  SOURCES agreement_test.cpp json_writer_test.cpp
                   LIBS kdpack_bench_driver LABELS "bench;fast")
 
   find_package(Python3 COMPONENTS Interpreter REQUIRED)

@@ -21,6 +21,8 @@ kdpack_add_test(parallel_test SOURCES parallel_test.cpp LIBS kdpack::tools
 kdpack_add_test(camera_workloads_test SOURCES camera_workloads_test.cpp LIBS kdpack::tools
                 LABELS "tools;fast")
 kdpack_add_test(progress_test SOURCES progress_test.cpp LIBS kdpack::tools LABELS "tools;fast")
+kdpack_add_test(pixel_order_test SOURCES pixel_order_test.cpp LIBS kdpack::tools
+                LABELS "tools;fast")
 
 # kdpack-views' command line: --help, bad sizes and paths are exit status 2 with a message,
 # and an output folder that cannot be written is found before any scene is rendered.

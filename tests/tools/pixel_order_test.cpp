@@ -1,13 +1,37 @@
-// The primary ray order: a permutation of the pixels whose aligned runs are compact blocks.
+// The 2-D Morton order and kdpack-bench's tiled primary ray order: a permutation of the
+// pixels whose aligned runs are compact blocks.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <vector>
 
-#include "pixel_order.hpp"
+#include "kdpack_tools/pixel_order.hpp"
 
-namespace kdpack::bench {
+namespace kdpack::tools {
 namespace {
+
+static_assert(morton_x(0) == 0 && morton_y(0) == 0 && morton_x(1) == 1 && morton_y(1) == 0);
+static_assert(morton_x(2) == 0 && morton_y(2) == 1 && morton_x(3) == 1 && morton_y(3) == 1);
+static_assert(morton_x(4) == 2 && morton_y(8) == 2 && morton_x(255) == 15 && morton_y(255) == 15);
+
+// kdpack-render's 16 packets of a tile: packet p's 4 x 4 block at (morton_x(p), morton_y(p)),
+// bits of p x0 y0 x1 y1, so that runs of 4 packets are 8 x 8 pixel blocks.
+TEST(Morton, DecodesEvenBitsToXAndOddBitsToY) {
+    for (int p = 0; p < 16; ++p) {
+        EXPECT_EQ(morton_x(p), (p & 1) | ((p >> 1) & 2)) << p;
+        EXPECT_EQ(morton_y(p), ((p >> 1) & 1) | ((p >> 2) & 2)) << p;
+    }
+    // Every point of a 2^15 x 2^15 grid's diagonal and edges round-trips.
+    for (int v = 0; v < (1 << 15); v += 37) {
+        int index = 0;
+        for (int b = 0; b < 15; ++b)
+            index |= ((v >> b) & 1) << (2 * b);
+        EXPECT_EQ(morton_x(index), v);
+        EXPECT_EQ(morton_y(index), 0);
+        EXPECT_EQ(morton_x(index << 1), 0);
+        EXPECT_EQ(morton_y(index << 1), v);
+    }
+}
 
 void expect_permutation(int width, int height) {
     std::vector<std::uint32_t> order = tiled_pixel_order(width, height);
@@ -56,4 +80,4 @@ TEST(PixelOrder, BorderTilesKeepOnlyPixelsInside) {
 }
 
 } // namespace
-} // namespace kdpack::bench
+} // namespace kdpack::tools

@@ -1,26 +1,8 @@
-#include "pixel_order.hpp"
+#include "kdpack_tools/pixel_order.hpp"
 
 #include <cstddef>
 
-namespace kdpack::bench {
-
-namespace {
-
-/// Bits 0..3 of x and y interleaved (x in the even bits): the Morton index inside a tile.
-constexpr int morton_x(int index) {
-    int x = 0;
-    for (int b = 0; b < 4; ++b)
-        x |= ((index >> (2 * b)) & 1) << b;
-    return x;
-}
-constexpr int morton_y(int index) {
-    return morton_x(index >> 1);
-}
-
-static_assert(kPixelTile == 16, "morton_x/morton_y decode 4 bits per axis");
-static_assert(morton_x(3) == 1 && morton_y(3) == 1 && morton_x(4) == 2 && morton_y(8) == 2);
-
-} // namespace
+namespace kdpack::tools {
 
 std::vector<std::uint32_t> tiled_pixel_order(int width, int height) {
     std::vector<std::uint32_t> order;
@@ -40,4 +22,4 @@ std::vector<std::uint32_t> tiled_pixel_order(int width, int height) {
     return order;
 }
 
-} // namespace kdpack::bench
+} // namespace kdpack::tools
