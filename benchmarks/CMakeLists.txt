@@ -15,21 +15,31 @@ if(KDPACK_BUILD_TESTS)
 endif()
 
 # kd-tree build statistics, cost-constant comparisons and build scaling (docs/kdtree.md).
-if(TARGET kdpack_support)
+if(TARGET kdpack_tools)
   add_executable(kdpack-build-stats kd_build_stats.cpp)
-  target_link_libraries(kdpack-build-stats PRIVATE kdpack::kdpack kdpack::support cxxopts::cxxopts
+  target_link_libraries(kdpack-build-stats PRIVATE kdpack::kdpack kdpack::tools cxxopts::cxxopts
                         kdpack_warnings)
   # Packet traversal counters and single-thread speeds per mode (docs/traversal.md).
   add_executable(kdpack-traversal-stats traversal_stats.cpp)
-  target_link_libraries(kdpack-traversal-stats PRIVATE kdpack::kdpack kdpack::support
+  target_link_libraries(kdpack-traversal-stats PRIVATE kdpack::kdpack kdpack::tools
                         cxxopts::cxxopts kdpack_warnings)
+
+  # kdpack-views: grey PNGs of the camera table's views, to check the benchmark cameras by eye
+  # (docs/scenes.md). Its command line is tested in tests/tools.
+  add_executable(kdpack-views kdpack_views.cpp)
+  target_link_libraries(kdpack-views PRIVATE kdpack::tools cxxopts::cxxopts kdpack_warnings)
+  # cxxopts parses with std::regex, whose libstdc++ 12 code GCC 12 reports as
+  # maybe-uninitialized once built with -fsanitize=address: a false positive in the standard
+  # library.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_FLAGS MATCHES "-fsanitize=address")
+    target_compile_options(kdpack-views PRIVATE -Wno-maybe-uninitialized)
+  endif()
 endif()
 
 # kdpack-bench: kdpack against Embree 3 on the same rays (docs/benchmarks.md). The driver's
 # pieces form a library so that tests/bench can test them.
-if(KDPACK_WITH_EMBREE AND TARGET kdpack_support)
+if(KDPACK_WITH_EMBREE AND TARGET kdpack_tools)
   find_package(embree 3.13 CONFIG REQUIRED)
-  find_library(KDPACK_STB_LIBRARY stb REQUIRED)
   add_library(kdpack_bench_driver STATIC
     kdpack_bench/agreement.cpp
     kdpack_bench/embree_build.cpp
@@ -39,9 +49,7 @@ if(KDPACK_WITH_EMBREE AND TARGET kdpack_support)
     kdpack_bench/kdpack_modes.cpp
     kdpack_bench/machine_info.cpp
     kdpack_bench/options.cpp
-    kdpack_bench/pixel_order.cpp
     kdpack_bench/preview_png.cpp
-    kdpack_bench/progress.cpp
     kdpack_bench/report.cpp
     kdpack_bench/scene_setup.cpp
     kdpack_bench/timing.cpp
@@ -50,8 +58,8 @@ if(KDPACK_WITH_EMBREE AND TARGET kdpack_support)
     kdpack_bench/workloads.cpp
   )
   target_include_directories(kdpack_bench_driver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/kdpack_bench)
-  target_link_libraries(kdpack_bench_driver PUBLIC kdpack::kdpack kdpack::support embree
-                        cxxopts::cxxopts ${KDPACK_STB_LIBRARY} PRIVATE kdpack_warnings)
+  target_link_libraries(kdpack_bench_driver PUBLIC kdpack::kdpack kdpack::tools embree
+                        cxxopts::cxxopts PRIVATE kdpack_warnings)
   add_executable(kdpack-bench kdpack_bench/main.cpp)
   target_link_libraries(kdpack-bench PRIVATE kdpack_bench_driver kdpack_warnings)
   # kd-tree build per scene size and traversal per ray class, validated before timing.

@@ -31,7 +31,7 @@ std::optional<Options> parse_options(int argc, char** argv) {
         ("workload", "comma-separated subset of primary,shadow,ao,diffuse (default: all)",
          cxxopts::value<std::vector<std::string>>())
         ("camera", "eye, look-at point and vertical fov in degrees: ex,ey,ez,lx,ly,lz,fov "
-                   "(default: the scene's entry in the support library's view table)",
+                   "(default: the scene's entry in the tools layer's view table)",
          cxxopts::value<std::string>())
         ("floor", "add a square floor of this half-size under the scene (2 triangles, just below "
                   "its bounds); the view, light and AO length stay the scene's own",

@@ -53,7 +53,7 @@ void add_floor(tools::Mesh& mesh, const Box3& bounds, Vec3 up, double half) {
 
 } // namespace
 
-BenchScene setup_scene(const Options& options, const Progress& progress) {
+BenchScene setup_scene(const Options& options, const tools::Progress& progress) {
     BenchScene scene;
     // A malformed --camera is reported before the (possibly slow) scene load.
     const std::optional<tools::View> override_view =

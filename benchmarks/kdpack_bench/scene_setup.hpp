@@ -1,13 +1,13 @@
 // The scene of a run: its triangles (a file or the built-in procedural scene) and the view of
-// the primary rays (the scene's entry in the support library's view table, or --camera).
+// the primary rays (the scene's entry in the tools layer's view table, or --camera).
 #pragma once
 
 #include <string>
 
 #include "kdpack_tools/camera.hpp"
 #include "kdpack_tools/mesh_io.hpp"
+#include "kdpack_tools/progress.hpp"
 #include "options.hpp"
-#include "progress.hpp"
 
 namespace kdpack::bench {
 
@@ -20,9 +20,9 @@ struct BenchScene {
     std::string view_text; ///< tools::describe(view)
 };
 
-/// Loads options.scene (or makes the default scene), picks its view, then adds the --floor. Throws
-/// kdpack::Error for an unreadable mesh or a malformed --camera (the latter before loading
-/// anything).
-BenchScene setup_scene(const Options& options, const Progress& progress);
+/// Loads options.scene (or makes the default scene), picks its view, then adds the --floor.
+/// Throws kdpack::Error for an unreadable mesh or a malformed --camera (the latter before
+/// loading anything).
+BenchScene setup_scene(const Options& options, const tools::Progress& progress);
 
 } // namespace kdpack::bench

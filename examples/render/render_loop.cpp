@@ -9,8 +9,9 @@
 
 #include "kdpack_tools/fp_mode.hpp"
 #include "kdpack_tools/parallel.hpp"
+#include "kdpack_tools/pixel_order.hpp"
+#include "kdpack_tools/progress.hpp"
 #include "kdpack_tools/random.hpp"
-#include "progress.hpp"
 
 namespace kdpack::render {
 
@@ -23,14 +24,14 @@ constexpr int kPackets = kBlocksPerRow * kBlocksPerRow; // 16 packets per tile
 constexpr int kTilePixels = kTile * kTile;
 static_assert(kBlock * kBlock == kPacketWidth && kPackets == 16);
 
-// The 4 x 4 block of packet p inside its tile, in Morton order (bits of p: x0 y0 x1 y1), so
-// that every 4 consecutive packets are an 8 x 8 pixel block: the rays Scene's group query
-// traces as one (kdpack::kGroupRays).
+// The 4 x 4 block of packet p inside its tile, in Morton order, so that every 4 consecutive
+// packets are an 8 x 8 pixel block: the rays Scene's group query traces as one
+// (kdpack::kGroupRays).
 constexpr int block_x(int p) {
-    return ((p & 1) | ((p >> 1) & 2)) * kBlock;
+    return tools::morton_x(p) * kBlock;
 }
 constexpr int block_y(int p) {
-    return (((p >> 1) & 1) | ((p >> 2) & 2)) * kBlock;
+    return tools::morton_y(p) * kBlock;
 }
 
 // Seeds of the per-pixel random streams: one for the pixel jitter, one for the AO rays, so
@@ -202,12 +203,13 @@ RenderResult render(const RenderJob& job, const TraceBackend& backend, bool show
     const int tiles_x = (job.width + kTile - 1) / kTile;
     const int tiles_y = (job.height + kTile - 1) / kTile;
     const tools::PinholeCamera camera(job.view, float(job.width) / float(job.height));
-    Progress progress(std::string(backend.name()), std::size_t(tiles_x) * tiles_y, show_progress);
+    tools::Progress progress(std::string(backend.name()), std::size_t(tiles_x) * tiles_y,
+                             show_progress);
     std::atomic<std::uint64_t> primary{0}, secondary{0};
     const auto start = std::chrono::steady_clock::now();
     // Work items are rows of tiles: enough of them to balance two threads, few enough that
     // each item's scratch buffers are allocated rarely.
-    kdpack::parallel_for_tiles(
+    tools::parallel_for_tiles(
         std::size_t(tiles_x) * tiles_y, tiles_x, job.threads,
         [&](std::size_t begin, std::size_t end) {
             tools::enable_ftz_daz(); // both backends trace with denormals flushed (Embree's advice)
