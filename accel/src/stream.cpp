@@ -35,7 +35,7 @@ constexpr std::size_t kChunk = 65536;
 constexpr int kMortonBits = 27;
 
 /// Bit a set iff the direction's component a has its sign bit set (the octant the packet
-/// traversal needs to be shared; -0 counts as negative, as in kd_packet_traversal.hpp).
+/// traversal needs to be shared; -0 counts as negative, as in traversal/packet_traversal.hpp).
 std::uint32_t octant_of(const Ray& ray) {
     return std::uint32_t{std::signbit(ray.direction.x)} |
            std::uint32_t{std::signbit(ray.direction.y)} << 1 |

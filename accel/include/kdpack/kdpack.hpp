@@ -9,6 +9,7 @@
 #include "kdpack/kd_build.hpp" // KdBuildOptions, KdBuildReport
 #include "kdpack/mesh.hpp"     // MeshView
 #include "kdpack/packet.hpp"   // RayPacket<W>, HitPacket<W>, clear_hits(), ray_at(), set_ray()
+#include "kdpack/query.hpp"    // QueryContext, TraversalStats, Coherence
 #include "kdpack/ray.hpp"      // Ray, Hit, kInvalidPrim
-#include "kdpack/scene.hpp"    // Scene, SceneOptions, PacketTraversalStats
+#include "kdpack/scene.hpp"    // Scene, SceneOptions
 #include "kdpack/vec.hpp"      // Point3, Vec3
