@@ -42,6 +42,7 @@ if(KDPACK_WITH_EMBREE AND TARGET kdpack_tools)
   find_package(embree 3.13 CONFIG REQUIRED)
   add_library(kdpack_bench_driver STATIC
     kdpack_bench/agreement.cpp
+    kdpack_bench/allocation_counter.cpp
     kdpack_bench/embree_build.cpp
     kdpack_bench/embree_modes.cpp
     kdpack_bench/json_writer.cpp

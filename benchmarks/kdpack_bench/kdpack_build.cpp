@@ -1,5 +1,8 @@
 #include "kdpack_build.hpp"
 
+#include <algorithm>
+
+#include "allocation_counter.hpp"
 #include "timing.hpp"
 
 namespace kdpack::bench {
@@ -19,9 +22,13 @@ KdpackEngine build_kdpack(const MeshView& mesh, int trace_threads, int reps,
                       std::to_string(threads) + " thread(s)");
         std::unique_ptr<Scene> scene;
         std::vector<double> ms;
+        std::size_t peak = 0;
         for (int r = 0; r < reps; ++r) {
             scene.reset(); // free the previous tree first, so builds do not overlap in memory
-            ms.push_back(1e3 * seconds_of([&] { scene = build(threads); }));
+            ms.push_back(1e3 * seconds_of([&] {
+                             peak =
+                                 std::max(peak, peak_heap_growth([&] { scene = build(threads); }));
+                         }));
         }
         BuildTiming timing;
         timing.engine = "kdpack";
@@ -29,6 +36,7 @@ KdpackEngine build_kdpack(const MeshView& mesh, int trace_threads, int reps,
         timing.samples = reps;
         timing.ms = summarize(ms);
         timing.bytes = scene->report().bytes;
+        timing.peak_bytes = peak;
         engine.builds.push_back(timing);
         if (threads == trace_threads) {
             engine.scene = std::move(scene);

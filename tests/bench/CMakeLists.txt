@@ -2,7 +2,7 @@
 # whole driver with a JSON shape check. Only when the driver is built (benchmarks + Embree).
 if(KDPACK_BUILD_BENCHMARKS AND KDPACK_WITH_EMBREE AND KDPACK_WITH_TOOLS)
   kdpack_add_test(bench_driver_test
-                  SOURCES agreement_test.cpp json_writer_test.cpp
+                  SOURCES agreement_test.cpp allocation_counter_test.cpp json_writer_test.cpp
                   LIBS kdpack_bench_driver LABELS "bench;fast")
 
   find_package(Python3 COMPONENTS Interpreter REQUIRED)
