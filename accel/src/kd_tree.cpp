@@ -5,9 +5,14 @@
 #include <limits>
 #include <vector>
 
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "arena_threads.hpp"
 #include "kd_build_tree.hpp"
 #include "kd_tree.hpp"
 #include "kdpack/error.hpp"
+#include "precompute_range.hpp"
 
 namespace kdpack {
 namespace {
@@ -45,6 +50,56 @@ Box3 padded(const Box3& box) {
     return box.grown(pad);
 }
 
+/// Triangles per precompute task: large enough that joining the chunks costs nothing next to
+/// precomputing them, small enough that 2 threads get balanced work from ~100k triangles on.
+constexpr std::size_t kPrecomputeChunk = std::size_t(1) << 15;
+
+/// What precomputing a mesh gives the builder: the terms (precompute_mesh's, in prim order),
+/// their counts and the bounds of the kept triangles.
+struct Precomputed {
+    std::vector<PrecomputedTriangle> tris;
+    PrecomputeReport counts;
+    Box3 bounds;
+};
+
+/// precompute_mesh's result, computed in chunks on the build's threads and joined in order,
+/// so it is the same for any thread count.
+Precomputed precompute_in_parallel(const MeshView& mesh, int threads) {
+    detail::require_valid_mesh(mesh);
+    const std::size_t count = mesh.triangle_count();
+    const std::size_t chunks = (count + kPrecomputeChunk - 1) / kPrecomputeChunk;
+    std::vector<Precomputed> parts(chunks);
+    tbb::task_arena arena(threads > 0 ? detail::arena_threads(threads)
+                                      : tbb::task_arena::automatic);
+    arena.execute([&] {
+        tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t c) {
+            Precomputed& part = parts[c];
+            const std::size_t first = c * kPrecomputeChunk;
+            const std::size_t last = std::min(count, first + kPrecomputeChunk);
+            part.tris.reserve(last - first);
+            detail::precompute_range(mesh, first, last, part.tris, part.counts);
+            for (const PrecomputedTriangle& t : part.tris)
+                for (int corner = 0; corner < 3; ++corner)
+                    part.bounds.extend(mesh.corner(t.prim, corner));
+        });
+    });
+    Precomputed all;
+    std::size_t kept = 0;
+    for (const Precomputed& part : parts)
+        kept += part.tris.size();
+    all.tris.reserve(kept);
+    for (const Precomputed& part : parts) {
+        all.tris.insert(all.tris.end(), part.tris.begin(), part.tris.end());
+        all.counts.input += part.counts.input;
+        all.counts.kept += part.counts.kept;
+        all.counts.zero_area += part.counts.zero_area;
+        all.counts.non_finite += part.counts.non_finite;
+        all.counts.out_of_range += part.counts.out_of_range;
+        all.bounds.extend(part.bounds);
+    }
+    return all;
+}
+
 } // namespace
 
 KdTree KdTree::build(const MeshView& mesh, const KdBuildOptions& options, bool watertight) {
@@ -52,17 +107,17 @@ KdTree KdTree::build(const MeshView& mesh, const KdBuildOptions& options, bool w
     validate(options);
     detail::require_build_memory(mesh.triangle_count(), options);
     KdTree tree;
-    const std::vector<PrecomputedTriangle> tris = precompute_mesh(mesh, &tree.report_.triangles);
+    const Precomputed precomputed = precompute_in_parallel(mesh, options.threads);
+    const std::vector<PrecomputedTriangle>& tris = precomputed.tris;
+    tree.report_.triangles = precomputed.counts;
+    tree.bounds_ = precomputed.bounds;
     // Event codes keep a 30-bit local triangle index.
     if (tris.size() > KdNode::kMaxField)
         throw Error(ErrorCode::invalid_argument, "kd-tree: more than 2^30 - 1 valid triangles");
 
     std::vector<std::uint32_t> mesh_tri(tris.size());
-    for (std::size_t i = 0; i < tris.size(); ++i) {
+    for (std::size_t i = 0; i < tris.size(); ++i)
         mesh_tri[i] = tris[i].prim;
-        for (int c = 0; c < 3; ++c)
-            tree.bounds_.extend(mesh.corner(tris[i].prim, c));
-    }
     tree.report_.max_depth_limit = detail::kd_depth_limit(tris.size(), options);
 
     detail::KdBuildTree built;

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "kdpack/error.hpp"
+#include "precompute_range.hpp"
 #include "triangle_test.hpp"
 #include "vec3d.hpp"
 
@@ -101,7 +102,9 @@ std::optional<PrecomputedTriangle> precompute_triangle(Point3 a, Point3 b, Point
     return p.tri;
 }
 
-std::vector<PrecomputedTriangle> precompute_mesh(const MeshView& mesh, PrecomputeReport* report) {
+namespace detail {
+
+void require_valid_mesh(const MeshView& mesh) {
     require_mesh(mesh.positions.size() % 3 == 0, "position count " +
                                                      std::to_string(mesh.positions.size()) +
                                                      " is not a multiple of 3");
@@ -116,17 +119,18 @@ std::vector<PrecomputedTriangle> precompute_mesh(const MeshView& mesh, Precomput
             require_mesh(false, "index " + std::to_string(mesh.indices[i]) + " of triangle " +
                                     std::to_string(i / 3) + " is out of range (" +
                                     std::to_string(vertices) + " vertices)");
+}
 
-    PrecomputeReport counts;
-    counts.input = mesh.triangle_count();
-    std::vector<PrecomputedTriangle> out;
-    out.reserve(counts.input);
-    for (std::size_t tri = 0; tri < counts.input; ++tri) {
+void precompute_range(const MeshView& mesh, std::size_t first, std::size_t last,
+                      std::vector<PrecomputedTriangle>& out, PrecomputeReport& counts) {
+    counts.input += last - first;
+    for (std::size_t tri = first; tri < last; ++tri) {
         const Precomputation p = precompute(mesh.corner(tri, 0), mesh.corner(tri, 1),
                                             mesh.corner(tri, 2), static_cast<std::uint32_t>(tri));
         switch (p.defect) {
         case TriangleDefect::none:
             out.push_back(p.tri);
+            ++counts.kept;
             break;
         case TriangleDefect::zero_area:
             ++counts.zero_area;
@@ -139,7 +143,16 @@ std::vector<PrecomputedTriangle> precompute_mesh(const MeshView& mesh, Precomput
             break;
         }
     }
-    counts.kept = out.size();
+}
+
+} // namespace detail
+
+std::vector<PrecomputedTriangle> precompute_mesh(const MeshView& mesh, PrecomputeReport* report) {
+    detail::require_valid_mesh(mesh);
+    PrecomputeReport counts;
+    std::vector<PrecomputedTriangle> out;
+    out.reserve(mesh.triangle_count());
+    detail::precompute_range(mesh, 0, mesh.triangle_count(), out, counts);
     if (report != nullptr) *report = counts;
     return out;
 }

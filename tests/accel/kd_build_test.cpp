@@ -171,6 +171,41 @@ TEST(KdBuild, DeterministicAcrossThreadCounts) {
     EXPECT_TRUE(same_tree(reference, KdTree::build(mesh.view(), serial)));
 }
 
+// The precompute runs in chunks of 32k triangles on the build's threads: with several
+// chunks and rejected triangles scattered through them, the kept triangles, their order and
+// the counts are those of one serial precompute_mesh call, whatever the thread count.
+TEST(KdBuild, ParallelPrecomputeJoinsChunksInOrder) {
+    TestMesh mesh = test::random_soup(70000, 11);
+    for (std::size_t tri = 500; tri < 70000; tri += 997) { // collapse: zero area
+        const std::uint32_t a = mesh.indices[3 * tri];
+        for (int c = 1; c < 3; ++c)
+            mesh.indices[3 * tri + c] = a;
+    }
+    mesh.positions[3 * mesh.indices[3 * 40000 + 1]] = std::nanf(""); // non-finite
+    PrecomputeReport serial_counts;
+    const std::vector<PrecomputedTriangle> serial = precompute_mesh(mesh.view(), &serial_counts);
+    ASSERT_GT(serial_counts.zero_area, 60u);
+    ASSERT_EQ(serial_counts.non_finite, 1u);
+    for (int threads : {1, 2}) {
+        KdBuildOptions options;
+        options.threads = threads;
+        const KdTree tree = KdTree::build(mesh.view(), options);
+        const PrecomputeReport& counts = tree.report().triangles;
+        EXPECT_EQ(counts.input, serial_counts.input) << threads;
+        EXPECT_EQ(counts.kept, serial_counts.kept) << threads;
+        EXPECT_EQ(counts.zero_area, serial_counts.zero_area) << threads;
+        EXPECT_EQ(counts.non_finite, serial_counts.non_finite) << threads;
+        // Every kept triangle is in the tree once, with serial precompute's terms.
+        ASSERT_EQ(tree.triangles().size(), serial.size()) << threads;
+        std::vector<std::uint32_t> prims;
+        for (const KdTriangle& t : tree.triangles())
+            prims.push_back(t.terms.prim);
+        std::sort(prims.begin(), prims.end());
+        for (std::size_t i = 0; i < serial.size(); ++i)
+            ASSERT_EQ(prims[i], serial[i].prim) << threads << " at " << i;
+    }
+}
+
 TEST(KdBuild, MoreThreadsThanTbbAllowsBuildSilentlyTheSameTree) {
     // 1000 threads on a machine with a few: the arena is capped at what TBB allows, so TBB
     // prints no warning (the library must not print), and the tree is the 2-thread one.
