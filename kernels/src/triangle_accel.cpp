@@ -150,25 +150,13 @@ bool intersect(const PrecomputedTriangle& tri, const Ray& ray, Hit& hit) {
 
 template <int M>
 std::size_t append_blocks(TriangleBlockVector<M>& out, std::span<const PrecomputedTriangle> tris) {
-    const std::size_t before = out.size();
-    for (std::uint32_t k = 0; k < 3; ++k) {
-        int lane = M; // no open block for this k yet
-        for (const PrecomputedTriangle& tri : tris) {
-            if (tri.k != k) continue;
-            if (lane == M) {
-                TriangleBlock<M>& block = out.emplace_back();
-                for (int i = 0; i < M; ++i)
-                    set_lane(block, i, kPaddingLane);
-                block.k = k;
-                block.valid_mask = 0;
-                lane = 0;
-            }
-            set_lane(out.back(), lane, tri);
-            out.back().valid_mask |= 1u << lane;
-            ++lane;
-        }
-    }
-    return out.size() - before;
+    return detail::append_grouped_by_axis(
+        out, tris, [](const PrecomputedTriangle& t) { return t.k; },
+        [](TriangleBlock<M>& block) {
+            for (int i = 0; i < M; ++i)
+                set_lane(block, i, kPaddingLane);
+        },
+        set_lane<M>);
 }
 
 template std::size_t append_blocks<4>(TriangleBlockVector<4>&,

@@ -18,30 +18,22 @@ namespace kdpack {
 /// operation for operation, and every TU that runs it is compiled with -ffp-contract=off, so
 /// all produce bit-identical t, u, v.
 inline bool intersect_precomputed(const PrecomputedTriangle& tri, const Ray& ray, Hit& hit) {
-    const int k = static_cast<int>(tri.k);
-    const int ku = static_cast<int>(next_axis(tri.k));
-    const int kv = static_cast<int>(next_axis(static_cast<std::uint32_t>(ku)));
-    // Arrays, not Point3::operator[] (a chain of selects on the axis): indexed loads.
-    const float org[3] = {ray.origin.x, ray.origin.y, ray.origin.z};
-    const float dir[3] = {ray.direction.x, ray.direction.y, ray.direction.z};
-    const float ok = org[k], ou = org[ku], ov = org[kv];
-    const float dk = dir[k], du = dir[ku], dv = dir[kv];
-
+    const ProjectedRay r = project(ray.origin, ray.direction, tri.k);
     // Division rather than a reciprocal: one rounding, and 0 (parallel ray) gives inf/NaN,
     // which the window or the edge tests below reject.
-    const float denom = (dk + tri.n_u * du) + tri.n_v * dv;
-    const float num = ((tri.n_d - ok) - tri.n_u * ou) - tri.n_v * ov;
-    const float t = num / denom;
+    const PlaneDistance plane = plane_distance(r, tri.n_u, tri.n_v, tri.n_d);
+    const float t = plane.num / plane.denom;
     // |denom| <= FLT_MAX rejects non-finite directions: any inf component makes denom inf or
     // NaN (its coefficient is 1 or |n_u|, |n_v| <= 1, and 0 * inf is NaN), and without this
     // check an infinite D_k would give t = num / inf = 0 and a bogus hit at the origin.
-    if (!(t >= ray.tmin && t <= ray.tmax && t < hit.t && std::fabs(denom) <= FLT_MAX)) return false;
+    if (!(t >= ray.tmin && t <= ray.tmax && t < hit.t && std::fabs(plane.denom) <= FLT_MAX))
+        return false;
 
     // A non-finite origin or an infinite t makes the hit point infinite or NaN, which fails
     // an edge test (both edge equations have a non-zero coefficient), so a reported hit is
     // always finite.
-    const float hu = ou + t * du;
-    const float hv = ov + t * dv;
+    const float hu = r.ou + t * r.du;
+    const float hv = r.ov + t * r.dv;
     const float beta = (tri.b_nu * hu + tri.b_nv * hv) + tri.b_d;
     const float gamma = (tri.c_nu * hu + tri.c_nv * hv) + tri.c_d;
     if (!(beta >= 0.0f && gamma >= 0.0f && beta + gamma <= 1.0f)) return false;

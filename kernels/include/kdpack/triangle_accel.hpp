@@ -50,6 +50,35 @@ constexpr std::uint32_t next_axis(std::uint32_t axis) {
     return axis == 2 ? 0 : axis + 1;
 }
 
+/// A ray's origin and direction seen through projection axis k: components k, ku, kv.
+struct ProjectedRay {
+    float ok, ou, ov, dk, du, dv;
+};
+
+/// `origin` and `direction` through projection axis k. Arrays, not Point3::operator[] (a
+/// chain of selects on the axis): indexed loads.
+[[gnu::always_inline]] inline ProjectedRay project(Point3 origin, Vec3 direction, std::uint32_t k) {
+    const std::uint32_t ku = next_axis(k), kv = next_axis(ku);
+    const float org[3] = {origin.x, origin.y, origin.z};
+    const float dir[3] = {direction.x, direction.y, direction.z};
+    return {org[k], org[ku], org[kv], dir[k], dir[ku], dir[kv]};
+}
+
+/// Where a ray meets the plane X_k + n_u X_ku + n_v X_kv = n_d: t = num / denom (denom 0
+/// for a parallel ray).
+struct PlaneDistance {
+    float num, denom;
+};
+
+/// The distance of `r`'s origin to the plane (n_u, n_v, n_d) along its direction. Its error
+/// depends on the magnitudes of the origin and of n_d, not on the extent of the triangle the
+/// plane came from. The operation order is part of the contract of both the projection and
+/// the watertight test: the SIMD kernels repeat it.
+[[gnu::always_inline]] inline PlaneDistance plane_distance(const ProjectedRay& r, float n_u,
+                                                           float n_v, float n_d) {
+    return {((n_d - r.ok) - n_u * r.ou) - n_v * r.ov, (r.dk + n_u * r.du) + n_v * r.dv};
+}
+
 /// Why a triangle cannot be precomputed.
 enum class TriangleDefect {
     none,
@@ -119,6 +148,38 @@ static_assert(sizeof(TriangleBlock<16>) == 704 && alignof(TriangleBlock<16>) == 
 /// A 64-byte aligned array of blocks.
 template <int M>
 using TriangleBlockVector = AlignedVector<TriangleBlock<M>>;
+
+namespace detail {
+
+/// Appends M-wide blocks (TriangleBlock, WatertightBlock) for the triangles of `tris`, grouped
+/// by their projection axis `axis(tri)` (groups in order k = 0, 1, 2, input order kept within
+/// a group), so that a block's lanes share one projection. `pad(block)` gives every lane of a
+/// new block terms that can never hit; `set(block, lane, tri)` stores a triangle. Returns how
+/// many blocks were appended.
+template <class Block, class Range, class Axis, class Pad, class Set>
+std::size_t append_grouped_by_axis(AlignedVector<Block>& out, Range&& tris, Axis axis, Pad pad,
+                                   Set set) {
+    const std::size_t before = out.size();
+    for (std::uint32_t k = 0; k < 3; ++k) {
+        int lane = Block::width; // no open block for this k yet
+        for (const auto& tri : tris) {
+            if (axis(tri) != k) continue;
+            if (lane == Block::width) {
+                Block& block = out.emplace_back();
+                pad(block);
+                block.k = k;
+                block.valid_mask = 0;
+                lane = 0;
+            }
+            set(out.back(), lane, tri);
+            out.back().valid_mask |= 1u << lane;
+            ++lane;
+        }
+    }
+    return out.size() - before;
+}
+
+} // namespace detail
 
 /// Appends k-uniform blocks for `tris` (any mix of k): triangles are grouped by k (groups in
 /// order k = 0, 1, 2, input order kept within a group) and the last block of each group is

@@ -31,21 +31,45 @@ struct ProjectedRays {
     Floats<Arch> ok, ou, ov, dk, du, dv;
 };
 
+/// Rows k, k+1, k+2 (mod 3) of a packet's origin and direction rows.
+template <class Arch>
+[[gnu::always_inline]] inline ProjectedRays<Arch>
+project(const Floats<Arch> (&org)[3], const Floats<Arch> (&dir)[3], std::uint32_t k) {
+    const std::uint32_t ku = next_axis(k), kv = next_axis(ku);
+    return {org[k], org[ku], org[kv], dir[k], dir[ku], dir[kv]};
+}
+
 template <class Arch>
 [[gnu::always_inline]] inline ProjectedRays<Arch> project(const RayPacket<Arch>& rays,
                                                           std::uint32_t k) {
-    const std::uint32_t ku = next_axis(k), kv = next_axis(ku);
-    return {rays.org[k], rays.org[ku], rays.org[kv], rays.dir[k], rays.dir[ku], rays.dir[kv]};
+    return project<Arch>(rays.org, rays.dir, k);
 }
 
 /// One ray broadcast to every lane, seen through projection axis k.
 template <class Arch>
+[[gnu::always_inline]] inline ProjectedRays<Arch> project(Point3 origin, Vec3 direction,
+                                                          std::uint32_t k) {
+    using F = Floats<Arch>;
+    const ProjectedRay r = kdpack::project(origin, direction, k);
+    return {F(r.ok), F(r.ou), F(r.ov), F(r.dk), F(r.du), F(r.dv)};
+}
+
+template <class Arch>
 [[gnu::always_inline]] inline ProjectedRays<Arch> project(const Ray& ray, std::uint32_t k) {
-    const int a = static_cast<int>(k), u = static_cast<int>(next_axis(k)),
-              v = static_cast<int>(next_axis(next_axis(k)));
-    return {Floats<Arch>(ray.origin[a]),    Floats<Arch>(ray.origin[u]),
-            Floats<Arch>(ray.origin[v]),    Floats<Arch>(ray.direction[a]),
-            Floats<Arch>(ray.direction[u]), Floats<Arch>(ray.direction[v])};
+    return project<Arch>(ray.origin, ray.direction, k);
+}
+
+/// kdpack::plane_distance per lane: t = num / denom.
+template <class Arch>
+struct PlaneDistances {
+    Floats<Arch> num, denom;
+};
+
+template <class Arch>
+[[gnu::always_inline]] inline PlaneDistances<Arch>
+plane_distance(const ProjectedRays<Arch>& r, const Floats<Arch>& n_u, const Floats<Arch>& n_v,
+               const Floats<Arch>& n_d) {
+    return {((n_d - r.ok) - n_u * r.ou) - n_v * r.ov, (r.dk + n_u * r.du) + n_v * r.dv};
 }
 
 /// The nine precomputed terms as batches (one triangle per lane, or one broadcast).
@@ -91,13 +115,12 @@ test_triangles(const ProjectedRays<Arch>& r, const TriangleTerms<Arch>& tri,
                Mask<Arch> lanes) {
     using F = Floats<Arch>;
     // Same operations, same order as the scalar reference (no fused multiply-add).
-    const F denom = (r.dk + tri.n_u * r.du) + tri.n_v * r.dv;
-    const F num = ((tri.n_d - r.ok) - tri.n_u * r.ou) - tri.n_v * r.ov;
+    const PlaneDistances<Arch> plane = plane_distance(r, tri.n_u, tri.n_v, tri.n_d);
     TriangleCandidates<Arch> c;
-    c.t = num / denom;
+    c.t = plane.num / plane.denom;
     c.u = c.v = F(0.0f);
-    narrow(lanes,
-           (c.t >= tmin) & (c.t <= tmax) & (c.t < closest) & (xsimd::abs(denom) <= F(FLT_MAX)));
+    narrow(lanes, (c.t >= tmin) & (c.t <= tmax) & (c.t < closest) &
+                      (xsimd::abs(plane.denom) <= F(FLT_MAX)));
     c.hit = lanes;
     if (xsimd::none(lanes)) return c;
     const F hu = r.ou + c.t * r.du;
