@@ -80,7 +80,8 @@ void flatten_kd_tree(const KdBuildTree& tree, std::span<const PrecomputedTriangl
                      KdBuildReport& report);
 
 /// The watertight mode's triangles: for every triangle of `triangles`, its vertices read from
-/// `mesh`, index for index, so that the leaves' references serve both. Adds their size to
+/// `mesh` and the plane of its precomputed terms, index for index, so that the leaves'
+/// references serve both. Adds their size to
 /// `report` (watertight_bytes, bytes, bytes_per_triangle).
 void make_watertight_triangles(std::span<const KdTriangle> triangles, const MeshView& mesh,
                                AlignedVector<WatertightTriangle>& out, KdBuildReport& report);

@@ -127,8 +127,14 @@ void make_watertight_triangles(std::span<const KdTriangle> triangles, const Mesh
     out.clear();
     out.reserve(triangles.size());
     for (const KdTriangle& t : triangles) {
-        const std::uint32_t prim = t.terms.prim;
-        out.push_back({mesh.corner(prim, 0), mesh.corner(prim, 1), mesh.corner(prim, 2), prim});
+        const PrecomputedTriangle& terms = t.terms;
+        const std::uint32_t prim = terms.prim;
+        // The plane is the precomputed terms' own (triangle_plane would compute the same).
+        out.push_back({mesh.corner(prim, 0),
+                       mesh.corner(prim, 1),
+                       mesh.corner(prim, 2),
+                       prim,
+                       {terms.n_u, terms.n_v, terms.n_d, terms.k}});
     }
     report.watertight_bytes = out.size() * sizeof(WatertightTriangle);
     report.bytes += report.watertight_bytes;

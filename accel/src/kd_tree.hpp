@@ -98,7 +98,7 @@ class KdTree {
     std::span<const std::uint32_t> references() const { return references_; }
     /// Whether queries use the watertight test (built with watertight = true).
     bool watertight() const { return watertight_; }
-    /// The watertight mode's triangles by their vertices, index for index those of
+    /// The watertight mode's triangles by their vertices and plane, index for index those of
     /// triangles(); empty unless watertight().
     std::span<const WatertightTriangle> watertight_triangles() const {
         return watertight_triangles_;

@@ -24,43 +24,71 @@ struct Precomputation {
     PrecomputedTriangle tri{};
 };
 
-// The terms are derived in double, where differences and products of float coordinates are
-// (nearly) exact, and rounded to float once; only the trace-time arithmetic is float.
-Precomputation precompute(Point3 a, Point3 b, Point3 c, std::uint32_t prim) {
-    if (!is_finite(a) || !is_finite(b) || !is_finite(c)) return {TriangleDefect::non_finite};
-    const Vec3d A = widen(a);
-    const Vec3d e1 = widen(b) - A; // B - A
-    const Vec3d e2 = widen(c) - A; // C - A
-    const Vec3d n = cross(e1, e2);
+// A triangle in double, where differences and products of float coordinates are (nearly)
+// exact: its first vertex, edges, and normal's dominant axis k, and the plane's slopes.
+struct Frame {
+    TriangleDefect defect = TriangleDefect::none;
+    Vec3d A, e1, e2;
+    double det = 0.0, n_u = 0.0, n_v = 0.0;
+    std::uint32_t k = 0, ku = 1, kv = 2;
+};
 
+Frame frame_of(Point3 a, Point3 b, Point3 c) {
+    Frame f;
+    if (!is_finite(a) || !is_finite(b) || !is_finite(c)) {
+        f.defect = TriangleDefect::non_finite;
+        return f;
+    }
+    f.A = widen(a);
+    f.e1 = widen(b) - f.A; // B - A
+    f.e2 = widen(c) - f.A; // C - A
+    const Vec3d n = cross(f.e1, f.e2);
     // Dominant axis, ties to the lower axis (deterministic, as kdpack::dominant_axis).
-    std::uint32_t k = 0;
-    if (std::fabs(n[1]) > std::fabs(n[k])) k = 1;
-    if (std::fabs(n[2]) > std::fabs(n[k])) k = 2;
-    if (n[k] == 0.0) return {TriangleDefect::zero_area};
-    const std::uint32_t ku = next_axis(k), kv = next_axis(ku);
-
+    if (std::fabs(n[1]) > std::fabs(n[f.k])) f.k = 1;
+    if (std::fabs(n[2]) > std::fabs(n[f.k])) f.k = 2;
+    if (n[f.k] == 0.0) {
+        f.defect = TriangleDefect::zero_area;
+        return f;
+    }
+    f.ku = next_axis(f.k);
+    f.kv = next_axis(f.ku);
     // n[k] is also the determinant of the projected edges (e1_u e2_v - e1_v e2_u).
-    const double det = n[k];
+    f.det = n[f.k];
+    f.n_u = n[f.ku] / f.det; // |n_u|, |n_v| <= 1 because k is dominant
+    f.n_v = n[f.kv] / f.det;
+    return f;
+}
+
+// The plane's offset n_d; a sum of coordinates, it overflows float only for coordinates
+// within a few times FLT_MAX.
+double plane_offset(const Frame& f) {
+    return f.A[f.k] + f.n_u * f.A[f.ku] + f.n_v * f.A[f.kv];
+}
+
+// The terms are derived in double and rounded to float once; only the trace-time arithmetic
+// is float.
+Precomputation precompute(Point3 a, Point3 b, Point3 c, std::uint32_t prim) {
+    const Frame f = frame_of(a, b, c);
+    if (f.defect != TriangleDefect::none) return {f.defect};
     Precomputation p;
     PrecomputedTriangle& t = p.tri;
-    t.k = k;
+    t.k = f.k;
     t.prim = prim;
-    const double n_u = n[ku] / det, n_v = n[kv] / det;
-    t.n_u = static_cast<float>(n_u); // |n_u|, |n_v| <= 1 because k is dominant
-    t.n_v = static_cast<float>(n_v);
+    t.n_u = static_cast<float>(f.n_u);
+    t.n_v = static_cast<float>(f.n_v);
     // beta = ((H - A) x e2)_k / det, gamma = (e1 x (H - A))_k / det, expanded to
     // linear functions of the projected hit point H. The slopes overflow only for a sliver
     // too thin for float (zero area in effect); the offsets, sums of coordinates times
     // slopes, overflow when the coordinates come within a few times FLT_MAX.
-    const double b_nu = e2[kv] / det, b_nv = -e2[ku] / det;
-    const double c_nu = -e1[kv] / det, c_nv = e1[ku] / det;
+    const Vec3d& A = f.A;
+    const double b_nu = f.e2[f.kv] / f.det, b_nv = -f.e2[f.ku] / f.det;
+    const double c_nu = -f.e1[f.kv] / f.det, c_nv = f.e1[f.ku] / f.det;
     const bool slopes = to_float(b_nu, t.b_nu) && to_float(b_nv, t.b_nv) &&
                         to_float(c_nu, t.c_nu) && to_float(c_nv, t.c_nv);
     if (!slopes) return {TriangleDefect::zero_area};
-    const bool offsets = to_float(A[k] + n_u * A[ku] + n_v * A[kv], t.n_d) &&
-                         to_float(-(b_nu * A[ku] + b_nv * A[kv]), t.b_d) &&
-                         to_float(-(c_nu * A[ku] + c_nv * A[kv]), t.c_d);
+    const bool offsets = to_float(plane_offset(f), t.n_d) &&
+                         to_float(-(b_nu * A[f.ku] + b_nv * A[f.kv]), t.b_d) &&
+                         to_float(-(c_nu * A[f.ku] + c_nv * A[f.kv]), t.c_d);
     if (!offsets) return {TriangleDefect::out_of_range};
     return p;
 }
@@ -99,6 +127,14 @@ std::optional<PrecomputedTriangle> precompute_triangle(Point3 a, Point3 b, Point
     const Precomputation p = precompute(a, b, c, prim);
     if (p.defect != TriangleDefect::none) return std::nullopt;
     return p.tri;
+}
+
+std::optional<TrianglePlane> triangle_plane(Point3 a, Point3 b, Point3 c) {
+    const Frame f = frame_of(a, b, c);
+    if (f.defect != TriangleDefect::none) return std::nullopt;
+    TrianglePlane plane{static_cast<float>(f.n_u), static_cast<float>(f.n_v), 0.0f, f.k};
+    if (!to_float(plane_offset(f), plane.n_d)) return std::nullopt;
+    return plane;
 }
 
 std::vector<PrecomputedTriangle> precompute_mesh(const MeshView& mesh, PrecomputeReport* report) {

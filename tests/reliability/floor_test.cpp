@@ -1,10 +1,13 @@
 // A detailed model on a huge ground plane (docs/robustness.md, "A model on a huge floor"): the
 // split band is local to where a ray meets a split plane, so the floor's size must not widen
 // the model's cells. Checked by the traversal's counters against the same model on a small
-// floor (a timing threshold would be noise), and by the answers of every query form.
+// floor (a timing threshold would be noise), and by the answers of every query form, in the
+// default and in the watertight mode.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cstdint>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -64,6 +67,12 @@ Work work_of(const Scene& scene, const std::vector<Ray>& rays, std::vector<Hit>&
     std::vector<Hit> stream(rays.size());
     scene.intersect(rays, stream, {.stats = &w.stream});
     return w;
+}
+
+/// How many floats lie between a and b (finite, of one sign).
+std::int64_t ulps_apart(float a, float b) {
+    return std::llabs(std::int64_t{std::bit_cast<std::int32_t>(a)} -
+                      std::int64_t{std::bit_cast<std::int32_t>(b)});
 }
 
 double steps_per_ray(const TraversalStats& s) {
@@ -134,5 +143,44 @@ TEST(Floor, EveryFormAgreesWithBruteForceOnAHugeFloor) {
             EXPECT_EQ(results[r].closest.t, expected.t) << isa_name(isa) << " ray " << r;
         }
         EXPECT_GT(hits, rays.size() / 2);
+    }
+}
+
+// The watertight mode decides a hit by the edge functions but takes t from the triangle's
+// plane, as the default mode does; with t interpolated from the vertices (Woop et al.) the
+// floor's t was off by up to 6.6 % at half-size 1e5 and the mode took the floor for the model
+// or the model for the floor (docs/robustness.md, "Watertight mode"). Every query form on
+// every ISA: the default mode's surface, and its t within 4 ulps.
+TEST(Floor, TheWatertightModeFindsTheDefaultModesHitsOnAHugeFloor) {
+    const std::vector<Ray> rays = view_rays();
+    SceneOptions tight;
+    tight.watertight = true;
+    for (float half : {1e3f, 1e5f, 1e7f}) {
+        const TestMesh big = model_on_floor(half);
+        const Scene reference(big.view());
+        for (Isa isa : every_isa()) {
+            const std::string where =
+                "floor half-size " + std::to_string(half) + ", " + std::string(isa_name(isa));
+            const std::vector<QueryResult> results =
+                query_every_form(scene_for(big.view(), isa, tight), rays, where + " watertight");
+            std::size_t on_model = 0;
+            for (std::size_t r = 0; r < rays.size(); ++r) {
+                Ray ray = rays[r];
+                Hit expected;
+                if (!reference.intersect(ray, expected)) continue;
+                const Hit& got = results[r].closest;
+                ASSERT_TRUE(results[r].hit) << where << ", ray " << r;
+                const bool model = expected.prim < kModelTriangles;
+                on_model += model ? 1 : 0;
+                // The floor's two triangles share a diagonal: either may take a ray through it.
+                if (model)
+                    EXPECT_EQ(got.prim, expected.prim) << where << ", ray " << r;
+                else
+                    EXPECT_GE(got.prim, kModelTriangles) << where << ", ray " << r;
+                EXPECT_LE(ulps_apart(got.t, expected.t), 4)
+                    << where << ", ray " << r << ": t " << got.t << " vs " << expected.t;
+            }
+            EXPECT_GT(on_model, rays.size() / 3) << where;
+        }
     }
 }

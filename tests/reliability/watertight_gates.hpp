@@ -115,8 +115,9 @@ inline Escapes count_escapes(const ClosedMesh& mesh, const std::vector<Ray>& ray
     const std::vector<PrecomputedTriangle> projected = precompute_mesh(view, nullptr);
     std::vector<WatertightTriangle> watertight;
     for (std::size_t t = 0; t < mesh.triangle_count(); ++t)
-        watertight.push_back({view.corner(t, 0), view.corner(t, 1), view.corner(t, 2),
-                              static_cast<std::uint32_t>(t)});
+        watertight.push_back(make_watertight_triangle(view.corner(t, 0), view.corner(t, 1),
+                                                      view.corner(t, 2),
+                                                      static_cast<std::uint32_t>(t)));
     const Scene scene(view);
     std::vector<Hit> stream(rays.size());
     scene.intersect(rays, std::span<Hit>(stream));

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -68,8 +69,8 @@ std::vector<WatertightTriangle> kept_triangles(const Soup& soup) {
     std::vector<WatertightTriangle> out;
     const MeshView view = soup.view();
     for (const PrecomputedTriangle& t : precompute_mesh(view, nullptr))
-        out.push_back(
-            {view.corner(t.prim, 0), view.corner(t.prim, 1), view.corner(t.prim, 2), t.prim});
+        out.push_back(make_watertight_triangle(view.corner(t.prim, 0), view.corner(t.prim, 1),
+                                               view.corner(t.prim, 2), t.prim));
     return out;
 }
 
@@ -138,8 +139,17 @@ TEST(WatertightScene, WatertightTrianglesMirrorTheProjectionTriangles) {
         EXPECT_EQ(t.a, view.corner(t.prim, 0));
         EXPECT_EQ(t.b, view.corner(t.prim, 1));
         EXPECT_EQ(t.c, view.corner(t.prim, 2));
+        // The plane of the precomputed terms, which triangle_plane computes the same.
+        const PrecomputedTriangle& terms = triangles[i].terms;
+        const std::optional<TrianglePlane> plane = triangle_plane(t.a, t.b, t.c);
+        ASSERT_TRUE(plane) << "triangle " << i;
+        for (const TrianglePlane& p : {t.plane, *plane}) {
+            EXPECT_TRUE(same_bits(p.n_u, terms.n_u) && same_bits(p.n_v, terms.n_v) &&
+                        same_bits(p.n_d, terms.n_d) && p.k == terms.k)
+                << "triangle " << i;
+        }
     }
-    // Same tree, plus the watertight vertices in the byte count.
+    // Same tree, plus the watertight triangles in the byte count.
     const KdBuildReport& r = tight.report();
     EXPECT_EQ(r.nodes, fast.report().nodes);
     EXPECT_EQ(r.watertight_bytes, watertight.size() * sizeof(WatertightTriangle));

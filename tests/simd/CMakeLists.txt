@@ -77,3 +77,8 @@ set_property(SOURCE watertight_equivalence_test.cpp APPEND PROPERTY COMPILE_OPTI
 add_custom_target(kdpack_vectorization_tests
                   DEPENDS ${KDPACK_EQUIVALENCE_TESTS} shims_test dispatch_test
                           watertight_equivalence_test kdpack_kernels kdpack_accel)
+
+# The watertight kernels' hit distance on a huge floor against a double-precision reference,
+# every form and ISA (docs/robustness.md, "Watertight mode").
+kdpack_add_test(watertight_floor_test SOURCES watertight_floor_test.cpp LIBS kdpack::kernels
+                LABELS "simd;fast")

@@ -29,6 +29,10 @@ namespace {
 
 constexpr float kInf = kInfinity;
 
+WatertightTriangle tri_of(Point3 a, Point3 b, Point3 c, std::uint32_t prim) {
+    return make_watertight_triangle(a, b, c, prim);
+}
+
 bool hits_watertight(const WatertightTriangle& tri, const Ray& ray, Hit* out = nullptr) {
     Hit hit;
     const bool found = intersect(tri, prepare_watertight(ray), hit);
@@ -39,7 +43,7 @@ bool hits_watertight(const WatertightTriangle& tri, const Ray& ray, Hit* out = n
 // --- the scalar reference ---------------------------------------------------------------
 
 TEST(WatertightReference, HitsInteriorWithTheProjectionReferenceAnswer) {
-    const WatertightTriangle tri{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, 7};
+    const WatertightTriangle tri = tri_of({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, 7);
     const Ray ray = Ray::half_line({0.25f, 0.5f, 2.0f}, {0, 0, -1});
     Hit hit;
     ASSERT_TRUE(hits_watertight(tri, ray, &hit));
@@ -71,7 +75,7 @@ TEST(WatertightReference, BothSidesAndEveryDominantAxisAndSign) {
         if (std::sqrt(dot(n, n)) < 0.1f * longest || cosine < 0.2f) continue;
         const auto expected = kdpack::intersect(Triangle{a, b, c}, ray);
         Hit hit;
-        const bool found = hits_watertight({a, b, c, 0}, ray, &hit);
+        const bool found = hits_watertight(tri_of(a, b, c, 0), ray, &hit);
         ASSERT_TRUE(expected) << "the projection reference missed, i = " << i;
         ASSERT_TRUE(found) << "interior point missed, i = " << i;
         EXPECT_NEAR(hit.t, 1.0f, 1e-3f);
@@ -83,7 +87,7 @@ TEST(WatertightReference, BothSidesAndEveryDominantAxisAndSign) {
 }
 
 TEST(WatertightReference, EdgesAndVerticesAreInclusive) {
-    const WatertightTriangle tri{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, 0};
+    const WatertightTriangle tri = tri_of({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, 0);
     for (Point3 p : {Point3{0, 0, 0}, Point3{1, 0, 0}, Point3{0, 1, 0}, Point3{0.5f, 0, 0},
                      Point3{0, 0.5f, 0}, Point3{0.5f, 0.5f, 0}})
         EXPECT_TRUE(hits_watertight(tri, Ray::half_line({p.x, p.y, 1.0f}, {0, 0, -1})))
@@ -103,13 +107,14 @@ TEST(WatertightReference, SharedEdgeOfTwoTrianglesIsNeverMissed) {
         const Point3 on_edge = lerp(p, q, uniform(rng, 0, 1));
         const Point3 origin{uniform(rng, -4, 4), uniform(rng, -4, 4), uniform(rng, -4, 4)};
         const Ray ray = Ray::half_line(origin, on_edge - origin);
-        if (!hits_watertight({p, q, r, 0}, ray) && !hits_watertight({q, p, s, 1}, ray)) ++missed;
+        if (!hits_watertight(tri_of(p, q, r, 0), ray) && !hits_watertight(tri_of(q, p, s, 1), ray))
+            ++missed;
     }
     EXPECT_EQ(missed, 0);
 }
 
 TEST(WatertightReference, BadInputsMiss) {
-    const WatertightTriangle tri{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, 0};
+    const WatertightTriangle tri = tri_of({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, 0);
     const Point3 o{0.25f, 0.25f, 1.0f};
     const Vec3 down{0, 0, -1};
     EXPECT_FALSE(hits_watertight(tri, Ray::half_line({kNaN, 0.25f, 1}, down)));
@@ -120,16 +125,21 @@ TEST(WatertightReference, BadInputsMiss) {
     EXPECT_FALSE(hits_watertight(tri, Ray{o, down, 2.0f, 0.5f}));  // tmin > tmax
     EXPECT_FALSE(hits_watertight(tri, Ray{o, down, kNaN, kInf}));  // NaN window
     EXPECT_FALSE(hits_watertight(tri, Ray{o, down, 0.0f, 0.99f})); // before the plane
-    EXPECT_FALSE(hits_watertight({{0, 0, kNaN}, {1, 0, 0}, {0, 1, 0}, 0}, Ray::half_line(o, down)));
-    EXPECT_FALSE(hits_watertight({{0, 0, 0}, {1, 1, 0}, {2, 2, 0}, 0}, Ray::half_line(o, down)));
-    EXPECT_FALSE(hits_watertight({{0, 0, 0}, {0, 0, 0}, {0, 0, 0}, 0}, Ray::half_line(o, down)));
+    EXPECT_FALSE(
+        hits_watertight(tri_of({0, 0, kNaN}, {1, 0, 0}, {0, 1, 0}, 0), Ray::half_line(o, down)));
+    EXPECT_FALSE(
+        hits_watertight(tri_of({0, 0, 0}, {1, 1, 0}, {2, 2, 0}, 0), Ray::half_line(o, down)));
+    EXPECT_FALSE(
+        hits_watertight(tri_of({0, 0, 0}, {0, 0, 0}, {0, 0, 0}, 0), Ray::half_line(o, down)));
+    // A triangle left without its plane.
+    EXPECT_FALSE(hits_watertight({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, 0}, Ray::half_line(o, down)));
     // A ray in the triangle's plane.
     EXPECT_FALSE(hits_watertight(tri, Ray::half_line({-1, 0.25f, 0}, {1, 0, 0})));
 }
 
 TEST(WatertightReference, HugeAndTinyCoordinatesHitFinitely) {
     for (float scale : {1e30f, 1e-30f, 1e-40f /* denormal */}) {
-        const WatertightTriangle tri{{0, 0, 0}, {scale, 0, 0}, {0, scale, 0}, 0};
+        const WatertightTriangle tri = tri_of({0, 0, 0}, {scale, 0, 0}, {0, scale, 0}, 0);
         Hit hit;
         ASSERT_TRUE(hits_watertight(
             tri, Ray::half_line({0.25f * scale, 0.25f * scale, scale}, {0, 0, -1}), &hit))
@@ -141,7 +151,7 @@ TEST(WatertightReference, HugeAndTinyCoordinatesHitFinitely) {
 
 // --- random and adversarial inputs --------------------------------------------------------
 
-// A random triangle at scale `s`, sometimes degenerate or non-finite.
+// A random triangle at scale `s`, sometimes degenerate, non-finite or without a plane.
 WatertightTriangle random_triangle(std::mt19937& rng, const Scale& s, std::uint32_t prim,
                                    bool adversarial) {
     WatertightTriangle t{random_point(rng, s), random_point(rng, s), random_point(rng, s), prim};
@@ -162,11 +172,13 @@ WatertightTriangle random_triangle(std::mt19937& rng, const Scale& s, std::uint3
         case 4:
             t.c = t.a + (t.b - t.a) * 1e-7f + Vec3{0, 0, 1e-30f};
             break; // sliver
+        case 5:
+            return t; // no plane
         default:
             break;
         }
     }
-    return t;
+    return tri_of(t.a, t.b, t.c, prim);
 }
 
 // A ray at scale `s` aimed at a triangle of `tris` (at an interior point, an edge point or a
@@ -255,8 +267,8 @@ Inputs make_inputs(std::uint32_t seed, const Scale& s, int triangles, int rays, 
         const int f[8][3] = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4},
                              {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
         for (const auto& face : f)
-            in.tris.push_back(
-                {v[face[0]], v[face[1]], v[face[2]], static_cast<std::uint32_t>(in.tris.size())});
+            in.tris.push_back(tri_of(v[face[0]], v[face[1]], v[face[2]],
+                                     static_cast<std::uint32_t>(in.tris.size())));
     }
     for (int i = 0; i < rays; ++i)
         in.rays.push_back(random_ray(rng, s, in.tris, adversarial));
@@ -470,8 +482,7 @@ TEST(WatertightEquivalence, EverySupportedIsa) {
 TEST(WatertightBlocks, SkipNonFiniteTrianglesAndPadWithLanesThatNeverHit) {
     std::vector<WatertightTriangle> tris;
     for (std::uint32_t i = 0; i < 6; ++i)
-        tris.push_back({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, i});
-    tris[2].b.x = kNaN;
+        tris.push_back(tri_of({0, 0, 0}, {i == 2 ? kNaN : 1.0f, 0, 0}, {0, 1, 0}, i));
     WatertightBlockVector<4> blocks;
     ASSERT_EQ(append_watertight_blocks<4>(blocks, tris), 2u);
     EXPECT_EQ(blocks[0].valid_mask, 0xfu);
@@ -482,6 +493,31 @@ TEST(WatertightBlocks, SkipNonFiniteTrianglesAndPadWithLanesThatNeverHit) {
     Hit hit;
     EXPECT_FALSE(
         intersect(blocks[1].lane(3), prepare_watertight(Ray::line({0, 0, 1}, {0, 0, -1})), hit));
+}
+
+TEST(WatertightBlocks, GroupLanesByTheirPlanesAxisWithTheirPlanes) {
+    // Normals along z, x, y, z, x: planes of axis k = 2, 0, 1, 2, 0.
+    const std::vector<WatertightTriangle> tris = {
+        tri_of({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, 0), tri_of({0, 0, 0}, {0, 1, 0}, {0, 0, 1}, 1),
+        tri_of({0, 0, 0}, {0, 0, 1}, {1, 0, 0}, 2), tri_of({0, 0, 2}, {1, 0, 2}, {0, 1, 2}, 3),
+        tri_of({3, 0, 0}, {3, 1, 0}, {3, 0, 1}, 4)};
+    WatertightBlockVector<4> blocks;
+    ASSERT_EQ(append_watertight_blocks<4>(blocks, tris), 3u);
+    const std::uint32_t k[3] = {0, 1, 2}, mask[3] = {0x3u, 0x1u, 0x3u};
+    const std::uint32_t first[3][2] = {{1, 4}, {2, kInvalidPrim}, {0, 3}};
+    for (int b = 0; b < 3; ++b) {
+        EXPECT_EQ(blocks[b].k, k[b]) << b;
+        EXPECT_EQ(blocks[b].valid_mask, mask[b]) << b;
+        for (int i = 0; i < 2; ++i) {
+            EXPECT_EQ(blocks[b].prim[i], first[b][i]) << b << " " << i;
+            if (first[b][i] == kInvalidPrim) continue;
+            const TrianglePlane& plane = tris[first[b][i]].plane;
+            const TrianglePlane lane = blocks[b].lane(i).plane;
+            EXPECT_TRUE(same_bits(lane.n_u, plane.n_u) && same_bits(lane.n_v, plane.n_v) &&
+                        same_bits(lane.n_d, plane.n_d) && lane.k == plane.k)
+                << b << " " << i;
+        }
+    }
 }
 
 } // namespace

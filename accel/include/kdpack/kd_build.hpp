@@ -84,7 +84,8 @@ struct KdBuildReport {
     std::size_t node_bytes = 0;      ///< bytes of the node array
     std::size_t triangle_bytes = 0;  ///< bytes of the triangles' precomputed terms (48 each)
     std::size_t reference_bytes = 0; ///< bytes of the leaves' references (4 each)
-    /// bytes of the watertight mode's triangle vertices (0 unless the tree was built with it)
+    /// bytes of the watertight mode's triangles, vertices and plane (56 each; 0 unless the tree
+    /// was built with it)
     std::size_t watertight_bytes = 0;
     /// node_bytes + triangle_bytes + reference_bytes + watertight_bytes
     std::size_t bytes = 0;

@@ -99,6 +99,18 @@ TriangleDefect classify_triangle(Point3 a, Point3 b, Point3 c);
 std::optional<PrecomputedTriangle> precompute_triangle(Point3 a, Point3 b, Point3 c,
                                                        std::uint32_t prim);
 
+/// The plane X_k + n_u X_ku + n_v X_kv = n_d of a triangle alone, the terms n_u, n_v, n_d, k
+/// of its PrecomputedTriangle (the same values).
+struct TrianglePlane {
+    float n_u, n_v, n_d;
+    std::uint32_t k;
+};
+
+/// The plane of triangle (a, b, c); nullopt for NaN/Inf vertices, a normal that is zero in
+/// double, or an n_d that overflows float. Unlike precompute_triangle it does not need the
+/// edge terms, so it accepts slivers too thin for them.
+std::optional<TrianglePlane> triangle_plane(Point3 a, Point3 b, Point3 c);
+
 /// What precomputing a mesh did: triangles in, triangles kept, and the rejected ones by
 /// defect (input == kept + zero_area + non_finite + out_of_range).
 struct PrecomputeReport {

@@ -11,7 +11,9 @@
 // Each has a closest-hit and an any-hit form (template parameter AnyHit). They repeat the
 // scalar reference operation for operation (with -ffp-contract=off on both sides), and lanes
 // whose float edge function is 0 or overflows are re-evaluated with the reference's own
-// double-precision function, so results are bit-identical to the scalar reference.
+// double-precision function, so results are bit-identical to the scalar reference. The hit
+// distance is the projection kernels' plane distance (triangle_kernels.hpp), on the ray
+// projected through the triangle's (or the k-uniform block's) plane axis.
 #pragma once
 
 #include <cfloat>
@@ -28,7 +30,7 @@ namespace kdpack::simd {
 /// permutation stored as one lane mask per (role, axis) pair.
 template <class Arch>
 struct WatertightPacket {
-    Floats<Arch> org[3];
+    Floats<Arch> org[3], dir[3];
     Floats<Arch> sx, sy, sz;
     Floats<Arch> tmin, tmax;        ///< [+inf, -inf] in lanes that cannot be traced
     Mask<Arch> kx[3], ky[3], kz[3]; ///< kx[a]: lane's kx == a
@@ -81,6 +83,7 @@ prepare_watertight(const RayPacket<Arch>& rays) {
         w.kx[a] = detail::blend(swap, y_is[a], x_is[a]);
         w.ky[a] = detail::blend(swap, x_is[a], y_is[a]);
         w.org[a] = rays.org[a];
+        w.dir[a] = rays.dir[a];
     }
     w.sx = detail::pick(w.kx, rays.dir) / dkz;
     w.sy = detail::pick(w.ky, rays.dir) / dkz;
@@ -142,13 +145,46 @@ shear(const WatertightRay& ray, const WatertightBlock<M>& block, int first) {
     return s;
 }
 
-/// kdpack::test_sheared on W pairs: the lanes of `lanes` that hit within [tmin, tmax] before
-/// `closest`. Lanes whose float edge functions are 0 or overflow go through the reference's
-/// double-precision path one by one (rare: rays through edges and vertices).
+namespace detail {
+
+/// Lanes `exact` of the edge stage `c` re-evaluated with the reference's double-precision
+/// function, one by one (rare: rays through edges and vertices).
 template <class Arch>
-[[gnu::always_inline]] inline TriangleCandidates<Arch>
-test_sheared(const ShearedTriangles<Arch>& s, const Floats<Arch>& tmin, const Floats<Arch>& tmax,
-             const Floats<Arch>& closest, const Mask<Arch>& lanes) {
+[[gnu::always_inline]] inline void
+redo_in_double(const ShearedTriangles<Arch>& s, std::uint32_t exact, TriangleCandidates<Arch>& c) {
+    using F = Floats<Arch>;
+    constexpr int W = kWidthOf<Arch>;
+    alignas(64) float rows[9][W];
+    const F* in[9] = {&s.ax, &s.ay, &s.az, &s.bx, &s.by, &s.bz, &s.cx, &s.cy, &s.cz};
+    for (int i = 0; i < 9; ++i)
+        in[i]->store_aligned(rows[i]);
+    alignas(64) float bu[W], bv[W];
+    c.u.store_aligned(bu);
+    c.v.store_aligned(bv);
+    std::uint32_t hit_bits = to_bitmask(c.hit);
+    for (std::uint32_t bits = exact; bits != 0; bits &= bits - 1) {
+        const int i = __builtin_ctz(bits);
+        const ShearedTriangle lane{rows[0][i], rows[1][i], rows[2][i], rows[3][i], rows[4][i],
+                                   rows[5][i], rows[6][i], rows[7][i], rows[8][i]};
+        const WatertightCandidate d = kdpack::detail::watertight_in_double(lane);
+        if (!d.hit) continue;
+        bu[i] = d.u;
+        bv[i] = d.v;
+        hit_bits |= 1u << i;
+    }
+    c.u = F::load_aligned(bu);
+    c.v = F::load_aligned(bv);
+    c.hit = from_bitmask<Arch>(hit_bits);
+}
+
+} // namespace detail
+
+/// kdpack::test_sheared on W pairs: the lanes of `lanes` inside the triangle, with their u
+/// and v (t is left 0). Lanes whose float edge functions are 0 or overflow go through the
+/// reference's double-precision path.
+template <class Arch>
+[[gnu::always_inline]] inline TriangleCandidates<Arch> test_sheared(const ShearedTriangles<Arch>& s,
+                                                                    const Mask<Arch>& lanes) {
     using F = Floats<Arch>;
     using detail::finite;
     const F zero(0.0f);
@@ -164,39 +200,42 @@ test_sheared(const ShearedTriangles<Arch>& s, const Floats<Arch>& tmin, const Fl
     c.t = c.u = c.v = zero;
     if (xsimd::none(c.hit | exact)) return c;
     const F det = (u + v) + w;
-    c.t = ((u * s.az + v * s.bz) + w * s.cz) / det;
     c.u = v / det;
     c.v = w / det;
-    narrow(c.hit, (c.t >= tmin) & (c.t <= tmax) & (c.t < closest) & finite(c.t));
-    if (xsimd::none(exact)) return c;
+    if (xsimd::any(exact)) detail::redo_in_double(s, to_bitmask(exact), c);
+    return c;
+}
 
-    constexpr int W = kWidthOf<Arch>;
-    alignas(64) float rows[12][W];
-    const F* in[12] = {&s.ax, &s.ay, &s.az, &s.bx, &s.by, &s.bz,
-                       &s.cx, &s.cy, &s.cz, &tmin, &tmax, &closest};
-    for (int i = 0; i < 12; ++i)
-        in[i]->store_aligned(rows[i]);
-    alignas(64) float t[W], bu[W], bv[W];
-    c.t.store_aligned(t);
-    c.u.store_aligned(bu);
-    c.v.store_aligned(bv);
-    std::uint32_t hit_bits = to_bitmask(c.hit);
-    for (std::uint32_t bits = to_bitmask(exact); bits != 0; bits &= bits - 1) {
-        const int i = __builtin_ctz(bits);
-        const ShearedTriangle lane{rows[0][i], rows[1][i], rows[2][i], rows[3][i], rows[4][i],
-                                   rows[5][i], rows[6][i], rows[7][i], rows[8][i]};
-        const WatertightCandidate d =
-            kdpack::detail::watertight_in_double(lane, rows[9][i], rows[10][i], rows[11][i]);
-        if (!d.hit) continue;
-        t[i] = d.t;
-        bu[i] = d.u;
-        bv[i] = d.v;
-        hit_bits |= 1u << i;
+/// The planes of W triangles (one per lane, or one broadcast), as WatertightTriangle holds
+/// them.
+template <class Arch>
+struct WatertightPlanes {
+    Floats<Arch> n_u, n_v, n_d;
+
+    [[gnu::always_inline]] static WatertightPlanes broadcast(const TrianglePlane& p) {
+        return {Floats<Arch>(p.n_u), Floats<Arch>(p.n_v), Floats<Arch>(p.n_d)};
     }
-    c.t = F::load_aligned(t);
-    c.u = F::load_aligned(bu);
-    c.v = F::load_aligned(bv);
-    c.hit = from_bitmask<Arch>(hit_bits);
+    /// Lanes [first, first + W) of a block (aligned: the block's rows are 4 M bytes apart).
+    template <int M>
+    [[gnu::always_inline]] static WatertightPlanes load(const WatertightBlock<M>& b, int first) {
+        auto row = [first](const float* r) { return Floats<Arch>::load_aligned(r + first); };
+        return {row(b.n_u), row(b.n_v), row(b.n_d)};
+    }
+};
+
+/// The whole test on W pairs: the edge stage, then, in the lanes inside, t from the plane
+/// (`r`: the rays through the planes' axis), kept if it lies in [tmin, tmax], before
+/// `closest` and is finite (kdpack::intersect on a WatertightTriangle).
+template <class Arch>
+[[gnu::always_inline]] inline TriangleCandidates<Arch>
+test_watertight(const ShearedTriangles<Arch>& s, const ProjectedRays<Arch>& r,
+                const WatertightPlanes<Arch>& planes, const Floats<Arch>& tmin,
+                const Floats<Arch>& tmax, const Floats<Arch>& closest, const Mask<Arch>& lanes) {
+    TriangleCandidates<Arch> c = test_sheared(s, lanes);
+    if (xsimd::none(c.hit)) return c;
+    const PlaneDistances<Arch> p = plane_distance(r, planes.n_u, planes.n_v, planes.n_d);
+    c.t = p.num / p.denom;
+    narrow(c.hit, (c.t >= tmin) & (c.t <= tmax) & (c.t < closest) & detail::finite(c.t));
     return c;
 }
 
@@ -208,8 +247,9 @@ template <bool AnyHit, class Arch>
 intersect_watertight_triangle(const WatertightPacket<Arch>& rays, const Mask<Arch>& lanes,
                               const WatertightTriangle& tri, HitPacket<Arch>& hits) {
     if (!is_finite(tri.a) || !is_finite(tri.b) || !is_finite(tri.c)) return no_lanes<Arch>();
-    const TriangleCandidates<Arch> c =
-        test_sheared(shear(rays, tri), rays.tmin, rays.tmax, hits.t, lanes);
+    const TriangleCandidates<Arch> c = test_watertight(
+        shear(rays, tri), project<Arch>(rays.org, rays.dir, tri.plane.k),
+        WatertightPlanes<Arch>::broadcast(tri.plane), rays.tmin, rays.tmax, hits.t, lanes);
     if constexpr (!AnyHit) {
         if (xsimd::any(c.hit))
             hits.update(c.hit, c.t, c.u, c.v, Ints<Arch>(static_cast<std::int32_t>(tri.prim)));
@@ -223,11 +263,14 @@ template <bool AnyHit, class Arch, int M>
 [[gnu::always_inline]] inline Mask<Arch>
 intersect_watertight_block(const WatertightPacket<Arch>& rays, Mask<Arch> lanes,
                            const WatertightBlock<M>& block, HitPacket<Arch>& hits) {
+    const ProjectedRays<Arch> projected = project<Arch>(rays.org, rays.dir, block.k);
     Mask<Arch> found = no_lanes<Arch>();
     for (std::uint32_t bits = block.valid_mask; bits != 0; bits &= bits - 1) {
         const int i = __builtin_ctz(bits);
-        const TriangleCandidates<Arch> c =
-            test_sheared(shear(rays, block.lane(i)), rays.tmin, rays.tmax, hits.t, lanes);
+        const WatertightTriangle tri = block.lane(i);
+        const TriangleCandidates<Arch> c = test_watertight(
+            shear(rays, tri), projected, WatertightPlanes<Arch>::broadcast(tri.plane), rays.tmin,
+            rays.tmax, hits.t, lanes);
         if (xsimd::none(c.hit)) continue;
         found = found | c.hit;
         if constexpr (AnyHit) {
@@ -249,13 +292,15 @@ intersect_watertight_block(const WatertightRay& ray, const WatertightBlock<M>& b
     constexpr int W = kWidthOf<Arch>;
     static_assert(M % W == 0, "a block holds whole batches");
     using F = Floats<Arch>;
+    const ProjectedRays<Arch> projected = project<Arch>(ray.origin, ray.direction, block.k);
     const F tmin(ray.tmin), tmax(ray.tmax);
     bool found = false;
     for (int first = 0; first < M; first += W) {
         const std::uint32_t real = (block.valid_mask >> first) & first_lanes(W);
         if (real == 0) continue;
-        const TriangleCandidates<Arch> c = test_sheared(shear<Arch>(ray, block, first), tmin, tmax,
-                                                        F(hit.t), from_bitmask<Arch>(real));
+        const TriangleCandidates<Arch> c = test_watertight(
+            shear<Arch>(ray, block, first), projected, WatertightPlanes<Arch>::load(block, first),
+            tmin, tmax, F(hit.t), from_bitmask<Arch>(real));
         const std::uint32_t bits = to_bitmask(c.hit);
         if (bits == 0) continue;
         if constexpr (AnyHit) return true;
