@@ -8,6 +8,7 @@ add_library(kdpack_accel STATIC
   src/kd_memory.cpp
   src/kd_traverse.cpp
   src/kd_tree.cpp
+  src/kd_tree_io.cpp
   src/scene.cpp
   src/stream.cpp
 )

@@ -44,6 +44,18 @@ struct KdBuildInput {
     std::span<const std::uint32_t> mesh_tri;
 };
 
+/// Throws kdpack::Error (invalid_argument) when an option is out of its documented range.
+void validate_build_options(const KdBuildOptions& options);
+
+/// The largest coordinate magnitude of `box` (0 for an empty box): KdTree::coordinate_scale()
+/// of clip_box(bounds()).
+float box_magnitude(const Box3& box);
+
+/// KdTree::clip_bounds() of a tree with bounds `box`: `box` grown by 16 ulps of its largest
+/// coordinate magnitude on every side, far more than the rounding of a slab distance, far less
+/// than any feature of the scene (an empty box stays empty).
+Box3 clip_box(const Box3& box);
+
 /// Throws kdpack::Error (out_of_memory) when the predicted peak of a build of `triangles`
 /// triangles exceeds options.max_memory_bytes, or the machine's memory when that is 0
 /// (kd_memory.cpp).

@@ -49,6 +49,10 @@ struct alignas(16) KdTriangle {
 };
 static_assert(sizeof(KdTriangle) == 48 && alignof(KdTriangle) == 16);
 
+namespace detail {
+struct KdTreeIo;
+} // namespace detail
+
 /// A built kd-tree. Immutable after build; all queries are const and thread-safe.
 class KdTree {
   public:
@@ -105,6 +109,9 @@ class KdTree {
     }
 
   private:
+    /// Saved trees (kd_tree_io.hpp) write and restore every member.
+    friend struct detail::KdTreeIo;
+
     template <bool AnyHit, bool Count, bool Watertight>
     bool traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const;
     template <bool AnyHit, bool Count>

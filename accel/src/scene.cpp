@@ -8,6 +8,8 @@
 #include <string>
 #include <utility>
 
+#include "kd_build_tree.hpp"
+#include "kd_tree_io.hpp"
 #include "kdpack/error.hpp"
 #include "scene_state.hpp"
 
@@ -160,15 +162,51 @@ const std::shared_ptr<const SceneState>& empty_state() {
 
 Scene::Scene() : state_(detail::empty_state()) {}
 
+std::shared_ptr<detail::SceneState> detail::make_scene_state(KdTree tree, Isa isa) {
+    auto state = std::make_shared<SceneState>();
+    state->tree = std::move(tree);
+    state->isa = isa;
+    state->tracer4 = &packet_tracer<4>(isa);
+    state->tracer8 = &packet_tracer<8>(isa);
+    state->tracer16 = &packet_tracer<16>(isa);
+    return state;
+}
+
 Scene::Scene(const MeshView& mesh, const SceneOptions& options) {
-    auto state = std::make_shared<detail::SceneState>();
-    state->isa = choose_isa(options);
+    const Isa isa = choose_isa(options);
     if (options.strict) reject_untraceable(mesh);
-    state->tree = KdTree::build(mesh, options.build, options.watertight);
-    state->tracer4 = &detail::packet_tracer<4>(state->isa);
-    state->tracer8 = &detail::packet_tracer<8>(state->isa);
-    state->tracer16 = &detail::packet_tracer<16>(state->isa);
+    auto state =
+        detail::make_scene_state(KdTree::build(mesh, options.build, options.watertight), isa);
+    state->build_options = options.build;
+    state->mesh = detail::digest_mesh(mesh);
     state_ = std::move(state);
+}
+
+Scene Scene::load(const std::filesystem::path& path, const MeshView& mesh,
+                  const SceneOptions& options) {
+    const Isa isa = choose_isa(options);
+    detail::validate_build_options(options.build);
+    detail::SavedTree saved = detail::load_kd_tree(path);
+    detail::require_same_source(saved, mesh, options.build, options.watertight, path.string());
+    // The mesh is the one the tree was built from, so the build's counts say whether strict
+    // would have rejected it; the check itself names the triangle.
+    const PrecomputeReport& triangles = saved.tree.report().triangles;
+    if (options.strict && triangles.non_finite + triangles.out_of_range > 0)
+        reject_untraceable(mesh);
+    auto state = detail::make_scene_state(std::move(saved.tree), isa);
+    state->build_options = saved.options;
+    state->mesh = saved.mesh;
+    Scene scene;
+    scene.state_ = std::move(state);
+    return scene;
+}
+
+void Scene::save(const std::filesystem::path& path) const {
+    if (!state_->mesh)
+        throw Error(ErrorCode::invalid_argument,
+                    "Scene::save: the empty Scene() was built from no mesh (build "
+                    "Scene(MeshView{}) to save an empty scene)");
+    detail::save_kd_tree(state_->tree, state_->build_options, *state_->mesh, path);
 }
 
 Scene::Scene(Scene&& other) noexcept : state_(std::exchange(other.state_, detail::empty_state())) {}

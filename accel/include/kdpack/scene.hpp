@@ -12,6 +12,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <span>
@@ -74,6 +75,23 @@ class Scene {
     Scene(std::span<const float> positions, std::span<const std::uint32_t> indices,
           const SceneOptions& options = {})
         : Scene(MeshView{positions, indices}, options) {}
+    /// The scene saved in `path` by save(), checked against the `mesh` and `options` it is
+    /// meant for: it answers every query exactly as Scene(mesh, options) does, without the
+    /// build. The file must have been saved from this very mesh (a 64-bit hash of its positions
+    /// and indices) with the same watertight mode and the same tree-shaping build options
+    /// (traversal_cost, intersection_cost, empty_bonus, max_references_per_triangle and the
+    /// depth limit; threads and max_memory_bytes do not shape the tree); options.isa and
+    /// options.strict act as in the constructor. The file is read into memory, its checksum
+    /// and the consistency of its content are checked (docs/data_layout.md, "Saved trees").
+    /// report() is the saved build's, except build_seconds = 0. Throws kdpack::Error: io when
+    /// the file cannot be opened or read; invalid_file when it is truncated, corrupt, not a
+    /// saved tree, of another format version or byte order, or inconsistent; stale_file when it
+    /// was saved from another mesh or with other options (build the scene and save it again);
+    /// out_of_memory when its arrays cannot be allocated; and the constructor's
+    /// unsupported_isa, invalid_argument (options out of range) and invalid_mesh (options.strict
+    /// and an untraceable triangle).
+    static Scene load(const std::filesystem::path& path, const MeshView& mesh,
+                      const SceneOptions& options = {});
     Scene(const Scene&) = default;
     Scene& operator=(const Scene&) = default;
     /// Leaves `other` the empty scene.
@@ -147,6 +165,14 @@ class Scene {
     const KdBuildReport& report() const;
     /// Bounds of the scene's valid triangles (empty for an empty scene).
     Box3 bounds() const;
+
+    /// Writes the scene's tree to `path` (created or replaced) for Scene::load: a versioned
+    /// binary file with the mesh's hash, the tree-shaping build options, the watertight mode
+    /// and a checksum (docs/data_layout.md, "Saved trees"). The same mesh and options give the
+    /// same bytes on every machine, ISA and thread count. Throws kdpack::Error: io when the
+    /// file cannot be written (nothing is left at `path` then); invalid_argument for the empty
+    /// Scene() or a moved-from scene, which were built from no mesh.
+    void save(const std::filesystem::path& path) const;
 
   private:
     friend struct detail::SceneAccess;

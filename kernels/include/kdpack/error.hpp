@@ -13,7 +13,10 @@ enum class ErrorCode {
     unsupported_isa,  ///< KDPACK_ISA or a forced ISA names one this CPU/OS cannot run
     out_of_memory,    ///< a build was predicted to exceed available memory; a mesh file's
                       ///< content exceeded LoadOptions::max_bytes or its allocation failed
-    io,               ///< a file could not be read or parsed
+    io,               ///< a file could not be opened, read, written or parsed
+    invalid_file,     ///< a saved tree is truncated, corrupt (checksum), of another format
+                      ///< or format version, or inconsistent (Scene::load)
+    stale_file,       ///< a valid saved tree of another mesh or other build options
 };
 
 class Error : public std::runtime_error {
