@@ -1,16 +1,22 @@
 // kdpack-build-stats: builds the kd-tree of meshes and prints the build report as a Markdown
 // table (the table in docs/kdtree.md), optionally with single-ray trace speed, so that cost
 // constants can be compared by measurement. With --scaling it builds growing procedural
-// scenes and prints time / (N log2 N), which stays flat for an O(N log N) build.
+// scenes and prints time / (N log2 N), which stays flat for an O(N log N) build. With
+// --save FILE it also saves the built tree, and with --load FILE it loads a saved tree of the
+// mesh (Scene::load) and prints the load time next to the build time (no build when --load is
+// given without --save: what a profiler of the load alone wants).
 //
 //   kdpack-build-stats [--kt X] [--ki X] [--bonus X] [--max-depth N] [--max-refs R]
 //                      [--threads N] [--rays N] [--scaling MAX | --soup N] [--shared]
+//                      [--watertight] [--save FILE] [--load FILE]
 //                      [mesh files...]        (--help: the options; a bad value is an error)
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -29,6 +35,9 @@ using namespace kdpack;
 
 struct Options {
     KdBuildOptions build;
+    bool watertight = false;
+    std::string save; ///< --save FILE: save the built tree there
+    std::string load; ///< --load FILE: load the saved tree of the mesh from there
     std::size_t rays = 0;
     std::size_t scaling_max = 0;
     bool scaling_only_max = false; ///< --soup N: just the N-triangle soup
@@ -58,6 +67,10 @@ std::optional<Options> parse(int argc, char** argv) {
          cxxopts::value(o.scaling_max))
         ("soup", "build only the N-triangle soup of --scaling", cxxopts::value(soup))
         ("shared", "add the shared scenes (../shared/scenes/ply)", cxxopts::value(shared))
+        ("watertight", "build (and load) watertight scenes", cxxopts::value(o.watertight))
+        ("save", "save the built tree of the (one) mesh to FILE", cxxopts::value(o.save))
+        ("load", "load the saved tree of the (one) mesh from FILE and print the load time; "
+                 "without --save, no build", cxxopts::value(o.load))
         ("meshes", "mesh files", cxxopts::value(o.meshes))
         ("h,help", "print this help");
     // clang-format on
@@ -84,12 +97,15 @@ std::optional<Options> parse(int argc, char** argv) {
     }
     if (o.meshes.empty() && o.scaling_max == 0)
         throw std::invalid_argument("no meshes given (and no --scaling or --soup)");
+    if ((!o.save.empty() || !o.load.empty()) && (o.meshes.size() != 1 || o.scaling_max > 0))
+        throw std::invalid_argument("--save and --load take exactly one mesh file");
     return o;
 }
 
 SceneOptions scene_options(const Options& o) {
     SceneOptions options;
     options.build = o.build;
+    options.watertight = o.watertight;
     return options;
 }
 
@@ -243,6 +259,50 @@ void run_scaling(const Options& o) {
     }
 }
 
+double wall_seconds() {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+}
+
+/// One mesh: built (unless only --load is given), saved (--save), loaded (--load).
+void run_mesh(const Options& o, const std::string& path) {
+    const tools::Mesh mesh = tools::load_mesh(path);
+    const bool build = o.load.empty() || !o.save.empty();
+    double build_wall = 0.0, build_cpu = 0.0;
+    if (build) {
+        const double cpu_start = process_cpu_seconds();
+        const Scene scene(mesh.view(), scene_options(o));
+        build_cpu = process_cpu_seconds() - cpu_start;
+        build_wall = scene.report().build_seconds;
+        const std::vector<Ray> rays =
+            o.rays > 0 ? make_rays(scene.bounds(), o.rays) : std::vector<Ray>{};
+        print_row(mesh.name, scene, build_cpu, o.rays > 0 ? &rays : nullptr);
+        if (!o.save.empty()) {
+            const double start = wall_seconds();
+            scene.save(o.save);
+            std::printf("\nsaved %s (%.1f MiB) in %.3f s wall\n", o.save.c_str(),
+                        static_cast<double>(std::filesystem::file_size(o.save)) / 1048576.0,
+                        wall_seconds() - start);
+        }
+    }
+    if (o.load.empty()) return;
+    const double wall_start = wall_seconds(), cpu_start = process_cpu_seconds();
+    const Scene loaded = Scene::load(o.load, mesh.view(), scene_options(o));
+    const double load_cpu = process_cpu_seconds() - cpu_start;
+    const double load_wall = wall_seconds() - wall_start;
+    if (!build) {
+        const std::vector<Ray> rays =
+            o.rays > 0 ? make_rays(loaded.bounds(), o.rays) : std::vector<Ray>{};
+        // Build columns 0: a loaded scene was not built; its times are on the line below.
+        print_row(mesh.name + " (loaded)", loaded, 0.0, o.rays > 0 ? &rays : nullptr);
+    }
+    std::printf("\nloaded %s: %.3f s wall, %.3f s CPU", o.load.c_str(), load_wall, load_cpu);
+    if (build)
+        std::printf(" = %.1f %% of the build's wall time, %.1f %% of its CPU time",
+                    100.0 * load_wall / build_wall, 100.0 * load_cpu / build_cpu);
+    std::printf("\n");
+}
+
 /// Peak memory of the whole run (meshes, rays and trees included): docs/robustness.md.
 void print_peak_rss() {
     rusage usage{};
@@ -264,15 +324,8 @@ int main(int argc, char** argv) {
         if (o.scaling_max > 0) run_scaling(o);
         if (!o.meshes.empty()) {
             print_header(o.rays > 0);
-            for (const std::string& path : o.meshes) {
-                const tools::Mesh mesh = tools::load_mesh(path);
-                const double cpu_start = process_cpu_seconds();
-                const Scene scene(mesh.view(), scene_options(o));
-                const double build_cpu = process_cpu_seconds() - cpu_start;
-                const std::vector<Ray> rays =
-                    o.rays > 0 ? make_rays(scene.bounds(), o.rays) : std::vector<Ray>{};
-                print_row(mesh.name, scene, build_cpu, o.rays > 0 ? &rays : nullptr);
-            }
+            for (const std::string& path : o.meshes)
+                run_mesh(o, path);
         }
     } catch (const std::exception& e) {
         std::fprintf(stderr, "kdpack-build-stats: %s (--help lists the options)\n", e.what());

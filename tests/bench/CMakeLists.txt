@@ -47,3 +47,21 @@ if(KDPACK_BUILD_BENCHMARKS AND KDPACK_WITH_EMBREE AND KDPACK_WITH_TOOLS)
                        FAIL_REGULAR_EXPRESSION "ERROR OCCURRED"
                        ENVIRONMENT "KDPACK_SCENES_DIR=${KDPACK_SCENES_DIR}")
 endif()
+
+# kdpack-build-stats --save / --load: a save and a load of one mesh print the load time next to
+# the build's; a load of a file that is not there, or a save or load with two meshes, is
+# status 2 with the reason.
+if(TARGET kdpack-build-stats)
+  set(build_stats $<TARGET_FILE:kdpack-build-stats>)
+  set(blocks ${PROJECT_SOURCE_DIR}/tests/examples/data/blocks.obj)
+  kdpack_add_cli_test(build_stats_save_load EXIT 0
+                      MATCH "saved tree.kdt .*loaded tree.kdt: .* % of the build's wall time"
+                      LABELS "bench;fast"
+                      COMMAND ${build_stats} ${blocks} --watertight --save tree.kdt
+                              --load tree.kdt)
+  kdpack_add_cli_test(build_stats_load_missing EXIT 2 MATCH "cannot open saved tree 'absent.kdt'"
+                      LABELS "bench;fast" COMMAND ${build_stats} ${blocks} --load absent.kdt)
+  kdpack_add_cli_test(build_stats_save_two_meshes EXIT 2 MATCH "exactly one mesh"
+                      ABSENT "tree.kdt" LABELS "bench;fast"
+                      COMMAND ${build_stats} ${blocks} ${blocks} --save tree.kdt)
+endif()
