@@ -212,46 +212,41 @@ void check_tree(const KdTree& tree, const KdBuildReport& report, const MeshDiges
             fail(name, "reference " + str(r) + " names triangle " + str(references[r]) + " of " +
                            str(triangles.size()));
 
-    // Depth first from the root: each node exactly once, children and reference ranges in
-    // range, no deeper than the traversal stacks hold.
-    struct Item {
-        std::uint32_t node;
-        int depth;
-    };
-    std::vector<Item> stack{{0, 0}};
-    std::vector<unsigned char> reached(nodes.size(), 0);
-    std::size_t reached_count = 0, leaves = 0, empty_leaves = 0;
+    // One pass in node order. The flattener places every child pair after its parent, so
+    // requiring that rules out cycles, and by the time a node is visited every node that could
+    // be its parent has been: a node no earlier node claimed is outside the tree, and a node
+    // claimed twice has two parents. depth[i] is the depth of node i once claimed.
+    constexpr unsigned char kUnclaimed = 0xff;
+    static_assert(kKdMaxDepth < kUnclaimed);
+    std::vector<unsigned char> depth(nodes.size(), kUnclaimed);
+    depth[0] = 0;
+    std::size_t leaves = 0, empty_leaves = 0;
     int max_depth = 0;
-    while (!stack.empty()) {
-        const Item item = stack.back();
-        stack.pop_back();
-        if (reached[item.node] != 0) fail(name, "node " + str(item.node) + " has two parents");
-        reached[item.node] = 1;
-        ++reached_count;
-        const KdNode node = nodes[item.node];
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+        const KdNode node = nodes[i];
+        if (depth[i] == kUnclaimed) fail(name, "node " + str(i) + " is not in the tree");
         if (node.is_leaf()) {
             if (std::uint64_t{node.first_reference()} + node.reference_count() > references.size())
-                fail(name, "leaf " + str(item.node) + " references [" +
-                               str(node.first_reference()) + ", +" + str(node.reference_count()) +
-                               ") of " + str(references.size()));
+                fail(name, "leaf " + str(i) + " references [" + str(node.first_reference()) +
+                               ", +" + str(node.reference_count()) + ") of " +
+                               str(references.size()));
             ++leaves;
             empty_leaves += node.reference_count() == 0 ? 1 : 0;
-            max_depth = std::max(max_depth, item.depth);
+            max_depth = std::max(max_depth, int{depth[i]});
             continue;
         }
         const std::uint64_t pair = node.below_child();
-        if (pair + 1 >= nodes.size())
-            fail(name, "node " + str(item.node) + " has children " + str(pair) + " and " +
-                           str(pair + 1) + " of " + str(nodes.size()) + " nodes");
+        if (pair <= i || pair + 1 >= nodes.size())
+            fail(name, "node " + str(i) + " has children " + str(pair) + " and " + str(pair + 1) +
+                           " (they must follow it, among " + str(nodes.size()) + " nodes)");
+        if (depth[pair] != kUnclaimed || depth[pair + 1] != kUnclaimed)
+            fail(name, "node " + str(pair) + " or " + str(pair + 1) + " has two parents");
         if (!std::isfinite(node.split()))
-            fail(name, "node " + str(item.node) + " splits at a non-finite position");
-        if (item.depth + 1 > kKdMaxDepth)
+            fail(name, "node " + str(i) + " splits at a non-finite position");
+        if (depth[i] + 1 > kKdMaxDepth)
             fail(name, "it is deeper than " + str(kKdMaxDepth) + " levels");
-        stack.push_back({static_cast<std::uint32_t>(pair + 1), item.depth + 1});
-        stack.push_back({static_cast<std::uint32_t>(pair), item.depth + 1});
+        depth[pair] = depth[pair + 1] = static_cast<unsigned char>(depth[i] + 1);
     }
-    if (reached_count != nodes.size())
-        fail(name, str(nodes.size() - reached_count) + " of its nodes are not in the tree");
 
     // The report's counts are those of the arrays.
     const PrecomputeReport& t = report.triangles;

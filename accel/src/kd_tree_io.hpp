@@ -13,8 +13,8 @@
 // content itself, so that a file whose checksum is right but whose content is not (written by
 // a buggy or hostile writer) cannot make a traversal read out of bounds: every child pair and
 // reference range lies inside its array, every reference names a triangle, the depth fits the
-// traversal stacks, each node is reached exactly once from the root, and every projection
-// axis and primitive id is in range.
+// traversal stacks, each node but the root has exactly one parent, placed before it (no
+// cycles), and every projection axis and primitive id is in range.
 #pragma once
 
 #include <cstddef>

@@ -561,53 +561,58 @@ TEST_F(SavedTree, InconsistentContentWithARightChecksumIsInvalid) {
     const auto n = static_cast<std::uint32_t>(good.nodes.size());
     const auto refs = static_cast<std::uint32_t>(good.references.size());
 
-    const auto expect_invalid = [&](const Parts& p, const char* what) {
+    // Each case must be caught by its own check: the message names it.
+    const auto expect_invalid = [&](const Parts& p, const char* what, const char* says) {
         std::string message;
         EXPECT_EQ(read_error(join(p), &message), ErrorCode::invalid_file) << what;
-        EXPECT_EQ(message.find("checksum"), std::string::npos) << what << ": " << message;
+        EXPECT_NE(message.find(says), std::string::npos) << what << ": " << message;
     };
     Parts p = good;
     p.nodes[inner] = KdNode::inner(0, 0.5f, n - 1); // the above child would be node n
-    expect_invalid(p, "child pair out of range");
+    expect_invalid(p, "child pair out of range", "has children");
     p = good;
     p.nodes[inner] = KdNode::inner(0, 0.5f, KdNode::kMaxField);
-    expect_invalid(p, "child pair far out of range");
+    expect_invalid(p, "child pair far out of range", "has children");
     p = good;
     p.nodes[inner] = KdNode::inner(1, 0.5f, 0); // its own parent: a cycle
-    expect_invalid(p, "cycle");
+    expect_invalid(p, "cycle", "must follow it");
     p = good;
     p.nodes[inner] =
         KdNode::inner(2, std::numeric_limits<float>::quiet_NaN(), good.nodes[inner].below_child());
-    expect_invalid(p, "NaN split");
+    expect_invalid(p, "NaN split", "non-finite");
     p = good;
     p.nodes[leaf] = KdNode::leaf(refs - 1, 2);
-    expect_invalid(p, "leaf past the references");
+    expect_invalid(p, "leaf past the references", "leaf");
     p = good;
     p.nodes[leaf] = KdNode::leaf(0xffffffffu, KdNode::kMaxField);
-    expect_invalid(p, "leaf far past the references (32-bit overflow)");
+    expect_invalid(p, "leaf far past the references (32-bit overflow)", "leaf");
     p = good;
     p.references[0] = static_cast<std::uint32_t>(good.triangles.size());
-    expect_invalid(p, "reference past the triangles");
+    expect_invalid(p, "reference past the triangles", "names triangle");
     p = good;
     p.triangles[0].terms.k = 3;
-    expect_invalid(p, "projection axis 3");
+    expect_invalid(p, "projection axis 3", "projection axis 3");
     p = good;
     p.triangles[1].terms.prim = static_cast<std::uint32_t>(mesh.triangle_count());
     p.watertight[1].prim = p.triangles[1].terms.prim;
-    expect_invalid(p, "primitive id past the mesh");
+    expect_invalid(p, "primitive id past the mesh", "primitive");
     p = good;
     p.watertight[2].prim ^= 1;
-    expect_invalid(p, "watertight triangle of another primitive");
+    expect_invalid(p, "watertight triangle of another primitive", "is not the primitive");
     p = good;
     p.watertight.pop_back();
-    expect_invalid(p, "fewer watertight triangles");
+    expect_invalid(p, "fewer watertight triangles", "do not match its triangles");
+    p = good;
+    ASSERT_FALSE(good.nodes[1].is_leaf());
+    p.nodes[2] = KdNode::inner(0, 0.5f, good.nodes[1].below_child()); // node 1's children
+    expect_invalid(p, "shared children", "two parents");
     p = good;
     p.nodes.push_back(KdNode());
     p.nodes.push_back(KdNode());
-    expect_invalid(p, "nodes outside the tree");
+    expect_invalid(p, "nodes outside the tree", "not in the tree");
     p = good;
     p.nodes.clear();
-    expect_invalid(p, "no root");
+    expect_invalid(p, "no root", "no root");
 
     // A chain of kKdMaxDepth + 1 inner nodes: deeper than the traversal stacks.
     p = good;
