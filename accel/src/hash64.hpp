@@ -23,6 +23,7 @@ class Hash64 {
         : seed_(seed), lanes_{seed + kP1 + kP2, seed + kP2, seed, seed - kP1} {}
 
     void update(const void* data, std::size_t size) {
+        if (size == 0) return; // data may be null (an empty vector's)
         const auto* p = static_cast<const unsigned char*>(data);
         total_ += size;
         if (buffered_ > 0) {
