@@ -95,7 +95,7 @@ FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 60
 FUZZ_CXX ?= clang++-14
 FUZZ_FLAGS = -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
-FUZZ_TARGETS = fuzz_scene_build fuzz_ply fuzz_off fuzz_obj fuzz_gltf fuzz_glb fuzz_gz
+FUZZ_TARGETS = fuzz_scene_build fuzz_scene_load fuzz_ply fuzz_off fuzz_obj fuzz_gltf fuzz_glb fuzz_gz
 
 fuzz-build:
 	bash cmake/install-deps.sh fuzz

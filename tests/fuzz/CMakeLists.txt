@@ -16,6 +16,8 @@ function(kdpack_add_fuzzer name)
 endfunction()
 
 kdpack_add_fuzzer(fuzz_scene_build SOURCES fuzz_scene_build.cpp LIBS kdpack::kdpack)
+# The saved-tree reader; it uses the private headers to read from memory and trace the tree.
+kdpack_add_fuzzer(fuzz_scene_load SOURCES fuzz_scene_load.cpp LIBS kdpack::internal)
 
 # One executable per loader format; KDPACK_FUZZ_FORMAT indexes kFormats in the source.
 if(TARGET kdpack::tools)

@@ -3,13 +3,21 @@
 
 Small valid files of every format and variant the loaders read, so that libFuzzer starts
 from inputs that reach the parsers' deep paths. Deterministic: rerunning gives the same bytes.
+
+The saved trees of fuzz_scene_load are written by the library itself (kdpack-build-stats
+--save), so they are only rewritten when its path is given; rerun with it whenever the format
+version changes (docs/data_layout.md, "Saved trees"):
+    python3 tests/fuzz/make_corpus.py --build-stats build/benchmarks/kdpack-build-stats
 """
+import argparse
 import base64
 import gzip
 import json
 import pathlib
 import random
 import struct
+import subprocess
+import tempfile
 
 ROOT = pathlib.Path(__file__).resolve().parent / "corpus"
 
@@ -142,7 +150,27 @@ def scene_build_seeds():
     return seeds
 
 
+def scene_load_seeds(build_stats):
+    """Inputs of fuzz_scene_load: trees of two small meshes, plain, watertight and shallow."""
+    blocks = ROOT.parents[1] / "examples" / "data" / "blocks.obj"
+    seeds = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        cube = pathlib.Path(tmp) / "cube.obj"
+        cube.write_bytes(obj("plain"))
+        for name, mesh, extra in (("cube", cube, []), ("cube_watertight", cube, ["--watertight"]),
+                                  ("blocks_depth4", blocks, ["--max-depth", "4"]),
+                                  ("blocks_watertight", blocks, ["--watertight"])):
+            out = pathlib.Path(tmp) / name
+            subprocess.run([build_stats, str(mesh), "--save", str(out), *extra], check=True,
+                           stdout=subprocess.DEVNULL)
+            seeds[name] = out.read_bytes()
+    return seeds
+
+
 def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--build-stats", help="kdpack-build-stats, to write the saved trees")
+    args = parser.parse_args()
     loaders = {
         "fuzz_ply": {"ascii": ply("ascii"), "ascii_extra": ply("ascii", True, "vertex_index"),
                      "binary_le": ply("binary_little_endian"),
@@ -167,6 +195,8 @@ def main():
     corpora["fuzz_gz"]["off_header_then_zeros"] = bytes([1]) + gzip.compress(
         b"OFF\n8 6 0\n" + zeros, 9, mtime=0)
     corpora["fuzz_scene_build"] = scene_build_seeds()
+    if args.build_stats:
+        corpora["fuzz_scene_load"] = scene_load_seeds(args.build_stats)
     for target, seeds in corpora.items():
         folder = ROOT / target
         folder.mkdir(parents=True, exist_ok=True)
