@@ -10,9 +10,9 @@
 #include "kdpack/error.hpp"
 
 namespace kdpack {
-namespace detail {
+namespace {
 
-void validate_build_options(const KdBuildOptions& o) {
+void validate(const KdBuildOptions& o) {
     const auto fail = [](const char* what) { throw Error(ErrorCode::invalid_argument, what); };
     if (!(std::isfinite(o.traversal_cost) && o.traversal_cost >= 0.0f))
         fail("KdBuildOptions::traversal_cost must be finite and >= 0");
@@ -26,7 +26,8 @@ void validate_build_options(const KdBuildOptions& o) {
     if (o.threads < 0) fail("KdBuildOptions::threads must be >= 0 (0 = automatic)");
 }
 
-float box_magnitude(const Box3& box) {
+/// The largest coordinate magnitude of `box` (0 for an empty box).
+float magnitude(const Box3& box) {
     if (box.empty()) return 0.0f;
     float scale = 0.0f;
     for (int axis = 0; axis < 3; ++axis)
@@ -34,19 +35,21 @@ float box_magnitude(const Box3& box) {
     return scale;
 }
 
-Box3 clip_box(const Box3& box) {
+/// `box` grown by 16 ulps of its largest coordinate magnitude on every side: far more than
+/// the rounding of a slab distance, far less than any feature of the scene.
+Box3 padded(const Box3& box) {
     if (box.empty()) return box;
-    const float scale = box_magnitude(box);
+    const float scale = magnitude(box);
     const float pad =
         16.0f * std::numeric_limits<float>::epsilon() * scale + std::numeric_limits<float>::min();
     return box.grown(pad);
 }
 
-} // namespace detail
+} // namespace
 
 KdTree KdTree::build(const MeshView& mesh, const KdBuildOptions& options, bool watertight) {
     const auto start = std::chrono::steady_clock::now();
-    detail::validate_build_options(options);
+    validate(options);
     detail::require_build_memory(mesh.triangle_count(), options);
     KdTree tree;
     const std::vector<PrecomputedTriangle> tris = precompute_mesh(mesh, &tree.report_.triangles);
@@ -74,11 +77,28 @@ KdTree KdTree::build(const MeshView& mesh, const KdBuildOptions& options, bool w
     if (watertight)
         detail::make_watertight_triangles(tree.triangles_, mesh, tree.watertight_triangles_,
                                           tree.report_);
-    tree.clip_bounds_ = detail::clip_box(tree.bounds_);
-    tree.coordinate_scale_ = detail::box_magnitude(tree.clip_bounds_);
+    tree.clip_bounds_ = padded(tree.bounds_);
+    tree.coordinate_scale_ = magnitude(tree.clip_bounds_);
     tree.report_.build_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return tree;
 }
+
+namespace detail {
+
+// The pieces of the build that saved trees check a loaded tree against (kd_build_tree.hpp).
+void validate_build_options(const KdBuildOptions& options) {
+    validate(options);
+}
+
+float box_magnitude(const Box3& box) {
+    return magnitude(box);
+}
+
+Box3 clip_box(const Box3& box) {
+    return padded(box);
+}
+
+} // namespace detail
 
 } // namespace kdpack
