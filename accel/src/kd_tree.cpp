@@ -139,4 +139,21 @@ KdTree KdTree::build(const MeshView& mesh, const KdBuildOptions& options, bool w
     return tree;
 }
 
+namespace detail {
+
+// The pieces of the build that saved trees check a loaded tree against (kd_build_tree.hpp).
+void validate_build_options(const KdBuildOptions& options) {
+    validate(options);
+}
+
+float box_magnitude(const Box3& box) {
+    return magnitude(box);
+}
+
+Box3 clip_box(const Box3& box) {
+    return padded(box);
+}
+
+} // namespace detail
+
 } // namespace kdpack
