@@ -22,7 +22,7 @@ namespace kdpack::detail {
 
 static_assert(std::endian::native == std::endian::little,
               "the saved-tree format is written and read by little-endian machines");
-static_assert(sizeof(KdNode) == 8 && sizeof(KdTriangle) == 48 && sizeof(WatertightTriangle) == 40,
+static_assert(sizeof(KdNode) == 8 && sizeof(KdTriangle) == 48 && sizeof(WatertightTriangle) == 56,
               "the arrays are saved as they lie in memory, without padding");
 static_assert(saved::kReportEnd <= saved::kHeaderSize &&
               saved::kHeaderSize % saved::kArrayAlignment == 0);
@@ -187,6 +187,12 @@ void read_array(ByteSource& in, Hash64& hash, AlignedVector<T>& out, std::uint64
 
 /// The content checks that keep every traversal inside the arrays (and the report honest):
 /// see the file comment of kd_tree_io.hpp.
+/// Bit for bit: a NaN offset in a file must not compare unequal and pass as "different".
+bool same_plane(const TrianglePlane& plane, const PrecomputedTriangle& terms) {
+    const TrianglePlane expected{terms.n_u, terms.n_v, terms.n_d, terms.k};
+    return std::memcmp(&plane, &expected, sizeof plane) == 0;
+}
+
 void check_tree(const KdTree& tree, const KdBuildReport& report, const MeshDigest& mesh,
                 const std::string& name) {
     const auto nodes = tree.nodes();
@@ -206,6 +212,11 @@ void check_tree(const KdTree& tree, const KdBuildReport& report, const MeshDiges
         if (tree.watertight() && watertight[i].prim != t.terms.prim)
             fail(name,
                  "watertight triangle " + str(i) + " is not the primitive of triangle " + str(i));
+        // The watertight test indexes the ray by the plane's axis, and the builder copies the
+        // plane from the triangle's terms: any other plane is a corrupt file.
+        if (tree.watertight() && !same_plane(watertight[i].plane, t.terms))
+            fail(name,
+                 "watertight triangle " + str(i) + " has another plane than triangle " + str(i));
     }
     for (std::size_t r = 0; r < references.size(); ++r)
         if (references[r] >= triangles.size())

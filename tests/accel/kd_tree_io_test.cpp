@@ -603,6 +603,12 @@ TEST_F(SavedTree, InconsistentContentWithARightChecksumIsInvalid) {
     p.watertight.pop_back();
     expect_invalid(p, "fewer watertight triangles", "do not match its triangles");
     p = good;
+    p.watertight[3].plane.k = 3;
+    expect_invalid(p, "watertight plane axis 3", "another plane");
+    p = good;
+    p.watertight[4].plane.n_d = std::nextafter(p.watertight[4].plane.n_d, 1e30f);
+    expect_invalid(p, "watertight plane moved", "another plane");
+    p = good;
     ASSERT_FALSE(good.nodes[1].is_leaf());
     p.nodes[2] = KdNode::inner(0, 0.5f, good.nodes[1].below_child()); // node 1's children
     expect_invalid(p, "shared children", "two parents");
