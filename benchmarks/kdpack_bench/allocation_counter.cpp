@@ -2,21 +2,27 @@
 
 #include <malloc.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cstddef>
 #include <cstdlib>
 #include <new>
 
 namespace kdpack::bench {
 namespace {
 
-std::atomic<std::size_t> live{0};
-std::atomic<std::size_t> peak{0};
+// Counting is on only inside peak_heap_growth, so the timed builds pay nothing for it. The
+// live bytes are those allocated minus those freed since counting started: a block allocated
+// before and freed inside the window lowers them, as it lowers the heap.
+std::atomic<bool> counting{false};
+std::atomic<std::ptrdiff_t> live{0};
+std::atomic<std::ptrdiff_t> peak{0};
 
 void* counted(void* block) {
-    if (block == nullptr) return nullptr;
-    const std::size_t size = malloc_usable_size(block);
-    const std::size_t now = live.fetch_add(size) + size;
-    std::size_t seen = peak.load(std::memory_order_relaxed);
+    if (block == nullptr || !counting.load(std::memory_order_relaxed)) return block;
+    const auto size = static_cast<std::ptrdiff_t>(malloc_usable_size(block));
+    const std::ptrdiff_t now = live.fetch_add(size) + size;
+    std::ptrdiff_t seen = peak.load(std::memory_order_relaxed);
     while (now > seen && !peak.compare_exchange_weak(seen, now, std::memory_order_relaxed)) {
     }
     return block;
@@ -24,7 +30,8 @@ void* counted(void* block) {
 
 void uncounted(void* block) noexcept {
     if (block == nullptr) return;
-    live.fetch_sub(malloc_usable_size(block));
+    if (counting.load(std::memory_order_relaxed))
+        live.fetch_sub(static_cast<std::ptrdiff_t>(malloc_usable_size(block)));
     std::free(block);
 }
 
@@ -41,14 +48,15 @@ void* allocate_aligned(std::size_t size, std::align_val_t alignment) {
 
 } // namespace
 
-std::size_t live_heap_bytes() {
-    return live.load();
+void start_heap_count() {
+    live.store(0);
+    peak.store(0);
+    counting.store(true);
 }
-std::size_t heap_peak_bytes() {
-    return peak.load();
-}
-void reset_heap_peak() {
-    peak.store(live.load());
+
+std::size_t stop_heap_count() {
+    counting.store(false);
+    return static_cast<std::size_t>(std::max<std::ptrdiff_t>(peak.load(), 0));
 }
 
 } // namespace kdpack::bench

@@ -1,31 +1,33 @@
 // Peak heap use of a stretch of code, for kdpack's build memory next to Embree's (whose own
 // memory monitor callback reports its peak). The driver replaces the global operator new and
-// delete (every form) with counting versions: live bytes are the usable sizes of the blocks
-// still allocated, summed over all threads, so a build's peak includes its TBB workers'
-// allocations. Blocks from malloc itself (TBB's internals, Embree's aligned allocator) are
-// not counted.
+// delete (every form) with versions that count, inside peak_heap_growth only, the usable sizes
+// of the blocks allocated and freed, summed over all threads, so a build's peak includes its
+// TBB workers' allocations. Blocks from malloc itself (TBB's internals, Embree's aligned allocator)
+// are not counted.
 #pragma once
 
 #include <cstddef>
 
 namespace kdpack::bench {
 
-/// Heap bytes allocated through operator new and not yet freed.
-std::size_t live_heap_bytes();
+/// Starts counting: from now on, bytes allocated minus bytes freed, and their peak.
+void start_heap_count();
 
-/// The largest live_heap_bytes() since the last reset_heap_peak() (or the start).
-std::size_t heap_peak_bytes();
+/// Stops counting and returns the peak of the allocated-minus-freed bytes since the start.
+std::size_t stop_heap_count();
 
-/// Starts a new peak at the current live bytes.
-void reset_heap_peak();
-
-/// How far above its starting point the heap grew while `work` ran.
+/// How far above its starting point the heap grew while `work` ran. Counting costs an atomic
+/// update per allocation on every thread, so time nothing inside it.
 template <class Work>
 std::size_t peak_heap_growth(Work&& work) {
-    reset_heap_peak();
-    const std::size_t before = live_heap_bytes();
-    work();
-    return heap_peak_bytes() - before;
+    start_heap_count();
+    try {
+        work();
+    } catch (...) {
+        stop_heap_count();
+        throw;
+    }
+    return stop_heap_count();
 }
 
 } // namespace kdpack::bench

@@ -1,7 +1,5 @@
 #include "kdpack_build.hpp"
 
-#include <algorithm>
-
 #include "allocation_counter.hpp"
 #include "timing.hpp"
 
@@ -22,14 +20,13 @@ KdpackEngine build_kdpack(const MeshView& mesh, int trace_threads, int reps,
                       std::to_string(threads) + " thread(s)");
         std::unique_ptr<Scene> scene;
         std::vector<double> ms;
-        std::size_t peak = 0;
         for (int r = 0; r < reps; ++r) {
             scene.reset(); // free the previous tree first, so builds do not overlap in memory
-            ms.push_back(1e3 * seconds_of([&] {
-                             peak =
-                                 std::max(peak, peak_heap_growth([&] { scene = build(threads); }));
-                         }));
+            ms.push_back(1e3 * seconds_of([&] { scene = build(threads); }));
         }
+        // The peak from one more, untimed build: counting slows the allocations down.
+        scene.reset();
+        const std::size_t peak = peak_heap_growth([&] { scene = build(threads); });
         BuildTiming timing;
         timing.engine = "kdpack";
         timing.config = "threads=" + std::to_string(threads);

@@ -1,5 +1,6 @@
 // kdpack-bench's heap counter: the peak of a stretch of code is its largest live allocation
 // above the starting point, whichever form of operator new made it and whichever thread.
+// Nothing is counted outside it.
 #include <gtest/gtest.h>
 
 #include <memory>
@@ -15,7 +16,6 @@ namespace {
 constexpr std::size_t kMiB = std::size_t(1) << 20;
 
 TEST(AllocationCounter, PeakIsTheLargestLiveAllocationAboveTheStart) {
-    const std::size_t before = live_heap_bytes();
     const std::size_t peak = peak_heap_growth([] {
         std::vector<char> first(4 * kMiB);
         first[0] = 1;
@@ -24,7 +24,6 @@ TEST(AllocationCounter, PeakIsTheLargestLiveAllocationAboveTheStart) {
     });
     EXPECT_GE(peak, 6 * kMiB);
     EXPECT_LT(peak, 6 * kMiB + 64 * 1024);
-    EXPECT_EQ(live_heap_bytes(), before);
 }
 
 TEST(AllocationCounter, CountsAlignedArraysAndOtherThreads) {
@@ -50,6 +49,19 @@ TEST(AllocationCounter, FreedBlocksDoNotCountTowardsALaterPeak) {
     });
     EXPECT_GE(peak, kMiB);
     EXPECT_LT(peak, 2 * kMiB);
+}
+
+// A block from before the window freed inside it lowers the heap: the growth is what the
+// window added on top of where it started, never more.
+TEST(AllocationCounter, FreeingAnOlderBlockLowersTheGrowth) {
+    auto old = std::make_unique<std::vector<char>>(4 * kMiB);
+    (*old)[0] = 1;
+    const std::size_t peak = peak_heap_growth([&] {
+        old.reset();
+        std::vector<char> smaller(2 * kMiB); // the heap is 2 MiB below where it started
+        smaller[0] = 1;
+    });
+    EXPECT_EQ(peak, 0u);
 }
 
 } // namespace
