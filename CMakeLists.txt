@@ -42,6 +42,11 @@ if(KDPACK_WITH_TOOLS AND (KDPACK_BUILD_TESTS OR KDPACK_BUILD_BENCHMARKS OR KDPAC
   add_subdirectory(examples/tools)
 endif()
 
+# The kernel and traversal cases shared by the benchmarks and the instruction-count guard.
+if(KDPACK_BUILD_TESTS OR KDPACK_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks/cases)
+endif()
+
 # Programs before tests: the tests of a program's command line exist only if its target does
 # (if(TARGET ...) is evaluated as tests/ is read).
 if(KDPACK_BUILD_TESTS)

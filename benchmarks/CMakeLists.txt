@@ -3,7 +3,7 @@ find_package(cxxopts CONFIG REQUIRED)
 
 # Kernel throughput, every SIMD kernel against its scalar reference (docs/vectorization.md).
 add_executable(kdpack-bench-kernels bench_kernels.cpp)
-target_link_libraries(kdpack-bench-kernels PRIVATE kdpack::kernels benchmark::benchmark
+target_link_libraries(kdpack-bench-kernels PRIVATE kdpack::bench_cases benchmark::benchmark
                       kdpack_warnings)
 if(KDPACK_BUILD_TESTS)
   # Every kernel benchmark validates its kernel against the scalar reference before timing;
