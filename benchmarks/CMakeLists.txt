@@ -21,7 +21,7 @@ if(TARGET kdpack_tools)
                         kdpack_warnings)
   # Packet traversal counters and single-thread speeds per mode (docs/traversal.md).
   add_executable(kdpack-traversal-stats traversal_stats.cpp)
-  target_link_libraries(kdpack-traversal-stats PRIVATE kdpack::kdpack kdpack::tools
+  target_link_libraries(kdpack-traversal-stats PRIVATE kdpack::bench_cases kdpack::tools
                         cxxopts::cxxopts kdpack_warnings)
 
   # kdpack-views: grey PNGs of the camera table's views, to check the benchmark cameras by eye

@@ -8,9 +8,18 @@
 //     single rays, packets, groups and the stream API, for primary rays and for one-bounce
 //     diffuse rays, whose packets mix direction signs (the sign-coherence measurement), in
 //     pixel order and shuffled.
-// Results are validated against the single-ray traversal before any time is printed.
+// Results are validated against the single-ray traversal before any time is printed. The
+// query forms are benchmarks/cases/traversal_forms.hpp, which kdpack-count-instructions counts
+// too.
 //
-//   kdpack-traversal-stats [--size N] [--reps N] [--isa NAME] [scene files or shared names...]
+// --count traces the primary rays of each form of the speed table once inside a callgrind
+// region instead (benchmarks/cases/callgrind_region.hpp; no timing, no tables): run under
+// valgrind --tool=callgrind --collect-atstart=no, it gives instructions per ray of exactly the
+// calls the speed table times (benchmarks/vectorization_report.py).
+//
+//   kdpack-traversal-stats [--size N] [--reps N] [--isa NAME] [--count]
+//                          [scene files, shared names or "default"...]
+// "default" is the benchmark driver's built-in procedural scene (kdpack_tools/procedural.hpp).
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -20,6 +29,8 @@
 #include <exception>
 #include <filesystem>
 #include <iostream>
+#include <iterator>
+#include <map>
 #include <optional>
 #include <random>
 #include <stdexcept>
@@ -31,7 +42,9 @@
 #include "kdpack/kdpack.hpp"
 #include "kdpack_tools/camera.hpp"
 #include "kdpack_tools/mesh_io.hpp"
+#include "kdpack_tools/procedural.hpp"
 #include "kdpack_tools/random.hpp"
+#include "traversal_forms.hpp"
 
 namespace {
 
@@ -41,6 +54,7 @@ struct Options {
     int size = 512;
     int reps = 5;
     std::optional<Isa> isa;
+    bool count = false;
     std::vector<std::string> scenes;
 };
 
@@ -58,11 +72,13 @@ std::optional<Options> parse(int argc, char** argv) {
         ("reps", "timed repetitions per mode (median)", cxxopts::value(o.reps))
         ("isa", "scalar, sse4, avx2 or avx512 (default: the selected ISA)",
          cxxopts::value(isa))
-        ("scenes", "mesh files or shared scene names", cxxopts::value(o.scenes))
+        ("count", "trace each form once in a callgrind region (no timing, no tables)",
+         cxxopts::value(o.count))
+        ("scenes", "mesh files, shared scene names or \"default\"", cxxopts::value(o.scenes))
         ("h,help", "print this help");
     // clang-format on
     cli.parse_positional({"scenes"});
-    cli.positional_help("[scene files or shared scene names...]");
+    cli.positional_help("[scene files, shared scene names or \"default\"...]");
     const auto parsed = cli.parse(argc, argv);
     if (parsed.count("help") != 0) {
         std::cout << cli.help() << '\n';
@@ -126,80 +142,6 @@ std::vector<Ray> diffuse_rays(const Scene& scene, const tools::Mesh& mesh,
     return rays;
 }
 
-/// The results of a tracing mode: closest hit per ray.
-using Results = std::vector<Hit>;
-
-Results trace_single(const Scene& scene, const std::vector<Ray>& rays) {
-    Results out(rays.size());
-    for (std::size_t i = 0; i < rays.size(); ++i) {
-        Ray ray = rays[i];
-        scene.intersect(ray, out[i]);
-    }
-    return out;
-}
-
-template <int W>
-Results trace_packets(const Scene& scene, const std::vector<Ray>& rays,
-                      TraversalStats* stats = nullptr) {
-    Results out(rays.size());
-    RayPacket<W> p;
-    HitPacket<W> h;
-    for (std::size_t base = 0; base < rays.size(); base += W) {
-        const int n = static_cast<int>(std::min<std::size_t>(W, rays.size() - base));
-        int valid[W];
-        for (int i = 0; i < W; ++i) {
-            valid[i] = i < n ? -1 : 0;
-            if (i < n) set_ray(p, i, rays[base + i]);
-        }
-        clear_hits(h);
-        scene.intersect(p, h, valid, {.stats = stats});
-        for (int i = 0; i < n; ++i)
-            out[base + i] = h.prim_id[i] == kInvalidPrim ? Hit{} : hit_at(p, h, i);
-    }
-    return out;
-}
-
-/// The group query on runs of kGroupRays rays (kGroupRays / W packets of W).
-template <int W>
-Results trace_groups(const Scene& scene, const std::vector<Ray>& rays,
-                     TraversalStats* stats = nullptr) {
-    constexpr std::size_t kPackets = kGroupRays / W;
-    Results out(rays.size());
-    std::vector<RayPacket<W>> p(kPackets);
-    std::vector<HitPacket<W>> h(kPackets);
-    std::vector<int> valid(kGroupRays);
-    for (std::size_t base = 0; base < rays.size(); base += kGroupRays) {
-        const std::size_t n = std::min<std::size_t>(kGroupRays, rays.size() - base);
-        for (std::size_t i = 0; i < std::size_t(kGroupRays); ++i) {
-            valid[i] = i < n ? -1 : 0;
-            if (i < n) set_ray(p[i / W], static_cast<int>(i % W), rays[base + i]);
-        }
-        for (HitPacket<W>& hits : h)
-            clear_hits(hits);
-        scene.intersect<W>(std::span(p), std::span(h), valid, {.stats = stats});
-        for (std::size_t i = 0; i < n; ++i) {
-            const int lane = static_cast<int>(i % W);
-            out[base + i] =
-                h[i / W].prim_id[lane] == kInvalidPrim ? Hit{} : hit_at(p[i / W], h[i / W], lane);
-        }
-    }
-    return out;
-}
-
-Results trace_stream(const Scene& scene, const std::vector<Ray>& rays) {
-    Results out(rays.size());
-    scene.intersect(rays, out);
-    return out;
-}
-
-/// Rays whose result differs from the reference in hit/miss or in t.
-std::size_t mismatches(const Results& a, const Results& b) {
-    std::size_t n = 0;
-    for (std::size_t i = 0; i < a.size(); ++i)
-        n += a[i].valid() != b[i].valid() || (a[i].valid() && a[i].t != b[i].t);
-    return n;
-}
-
 /// CPU time of the calling thread: on a shared, loaded machine it does not count the time
 /// the thread waits for a core, which wall-clock time would.
 double thread_seconds() {
@@ -211,9 +153,9 @@ double thread_seconds() {
 /// Median Mrays/s (rays per second of thread CPU time) of `reps` runs of trace(), after checking
 /// its results against `reference`.
 template <class Trace>
-double mrays_per_s(const char* mode, std::size_t rays, int reps, const Results& reference,
-                   Trace&& trace) {
-    const std::size_t bad = mismatches(trace(), reference);
+double mrays_per_s(const char* mode, std::size_t rays, int reps,
+                   const cases::Results<false>& reference, Trace&& trace) {
+    const std::size_t bad = cases::mismatches(trace(), reference);
     if (bad != 0) {
         std::fprintf(stderr, "%s: %zu of %zu rays disagree with the single-ray traversal\n", mode,
                      bad, rays);
@@ -222,7 +164,7 @@ double mrays_per_s(const char* mode, std::size_t rays, int reps, const Results& 
     std::vector<double> rates;
     for (int r = 0; r < reps; ++r) {
         const double start = thread_seconds();
-        const Results out = trace();
+        const cases::Results<false> out = trace();
         rates.push_back(rays / (thread_seconds() - start) * 1e-6);
     }
     std::sort(rates.begin(), rates.end());
@@ -253,40 +195,83 @@ void print_stats_row(const char* mode, const TraversalStats& s, int w) {
                 s.average_active_lanes(), 100.0 * s.average_active_lanes() / w);
 }
 
-void run_scene(const std::string& arg, const Options& options) {
+/// The query forms of the speed table (closest hit), each with the order of the primary rays
+/// it packs (the W of primary_rays).
+struct TableForm {
+    cases::QueryForm<false> form;
+    int order;
+};
+constexpr TableForm kTableForms[] = {
+    {{"single", &cases::trace_single<false>}, 16},
+    {{"packet4", &cases::trace_packets<false, 4>}, 4},
+    {{"packet8", &cases::trace_packets<false, 8>}, 8},
+    {{"packet16", &cases::trace_packets<false, 16>}, 16},
+    {{"group16", &cases::trace_groups<false, 16>}, 64},
+    {{"stream", &cases::trace_stream<false>}, 16},
+};
+
+/// One row of the speed table: every form on the rays that rays_for(order) gives it.
+template <class RaysFor>
+void print_speed_row(const char* name, const Scene& scene, int reps, RaysFor&& rays_for) {
+    std::printf("| %s |", name);
+    for (const TableForm& t : kTableForms) {
+        const std::vector<Ray>& rays = rays_for(t.order);
+        const double rate =
+            mrays_per_s(t.form.name, rays.size(), reps, cases::trace_single<false>(scene, rays),
+                        [&] { return t.form.trace(scene, rays, nullptr); });
+        std::printf(" %.2f |", rate);
+    }
+    std::printf("\n");
+}
+
+tools::Mesh load_scene(const std::string& arg) {
+    if (arg == "default") return tools::default_scene();
     const std::optional<std::filesystem::path> path =
         arg.find('/') == std::string::npos ? tools::shared_scene(arg) : std::filesystem::path(arg);
     if (!path) throw Error(ErrorCode::io, arg + ": not found in KDPACK_SCENES_DIR or ../shared");
-    const tools::Mesh mesh = tools::load_mesh(*path);
+    return tools::load_mesh(*path);
+}
+
+void run_scene(const std::string& arg, const Options& options) {
+    const tools::Mesh mesh = load_scene(arg);
     SceneOptions scene_options;
     scene_options.isa = options.isa;
+    // Under valgrind (--count) TBB's workers only add emulation time: valgrind runs one
+    // thread at a time.
+    if (options.count) scene_options.build.threads = 1;
     const Scene scene(mesh.view(), scene_options);
     const tools::View view = tools::view_for(mesh.name, scene.bounds());
     std::printf("\n## %s (%zu triangles), %dx%d primary rays, ISA %s\n\ncamera: %s\n\n",
                 mesh.name.c_str(), mesh.triangle_count(), options.size, options.size,
                 std::string(isa_name(scene.isa())).c_str(), tools::describe(view).c_str());
+    std::map<int, std::vector<Ray>> primary;
+    for (const TableForm& t : kTableForms)
+        if (!primary.contains(t.order))
+            primary[t.order] = primary_rays(view, options.size, t.order);
+    if (options.count) {
+        for (const TableForm& t : kTableForms)
+            if (const std::size_t bad = cases::count_form(scene, t.form, primary[t.order]))
+                throw std::runtime_error(std::string(t.form.name) + ": " + std::to_string(bad) +
+                                         " rays disagree with the single-ray traversal");
+        return;
+    }
 
     std::printf("| mode | inner steps / ray | leaves / ray | packet-triangle tests / ray "
                 "| lane-triangle tests / ray | active lanes per node |\n"
                 "|---|---|---|---|---|---|\n");
-    TraversalStats single;
-    for (Ray ray : primary_rays(view, options.size, 1)) {
-        Hit hit;
-        scene.intersect(ray, hit, {.stats = &single});
-    }
+    TraversalStats single, s4, s8, s16, g16;
+    cases::trace_single<false>(scene, primary_rays(view, options.size, 1), &single);
+    cases::trace_packets<false, 4>(scene, primary[4], &s4);
+    cases::trace_packets<false, 8>(scene, primary[8], &s8);
+    cases::trace_packets<false, 16>(scene, primary[16], &s16);
+    cases::trace_groups<false, 16>(scene, primary[64], &g16);
     print_stats_row("single", single, 1);
-    TraversalStats s4, s8, s16, g16;
-    trace_packets<4>(scene, primary_rays(view, options.size, 4), &s4);
-    trace_packets<8>(scene, primary_rays(view, options.size, 8), &s8);
-    trace_packets<16>(scene, primary_rays(view, options.size, 16), &s16);
-    trace_groups<16>(scene, primary_rays(view, options.size, 64), &g16);
     print_stats_row("packet4", s4, 4);
     print_stats_row("packet8", s8, 8);
     print_stats_row("packet16", s16, 16);
     print_stats_row("group16", g16, kGroupRays);
 
-    const std::vector<Ray> primary16 = primary_rays(view, options.size, 16);
-    const std::vector<Ray> diffuse = diffuse_rays(scene, mesh, primary16);
+    const std::vector<Ray> diffuse = diffuse_rays(scene, mesh, primary[16]);
     std::vector<Ray> shuffled = diffuse;
     std::shuffle(shuffled.begin(), shuffled.end(), std::mt19937(3));
     std::printf("\nSign coherence of diffuse-ray packets (%zu rays in pixel order):\n\n"
@@ -296,34 +281,20 @@ void run_scene(const std::string& arg, const Options& options) {
     print_octants<8>(diffuse);
     print_octants<16>(diffuse);
 
-    std::printf("\nSingle-thread Mrays/s (thread CPU time, median of %d):\n\n"
-                "| rays | single | packet4 | packet8 | packet16 | group16 | stream |\n"
-                "|---|---|---|---|---|---|---|\n",
+    std::printf("\nSingle-thread Mrays/s (thread CPU time, median of %d):\n\n| rays |",
                 options.reps);
-    const auto row = [&](const char* name, const std::vector<Ray>& r4, const std::vector<Ray>& r8,
-                         const std::vector<Ray>& r16, const std::vector<Ray>& r64) {
-        const int reps = options.reps;
-        const Results ref4 = trace_single(scene, r4), ref8 = trace_single(scene, r8),
-                      ref16 = trace_single(scene, r16), ref64 = trace_single(scene, r64);
-        const double single = mrays_per_s("single", r16.size(), reps, ref16,
-                                          [&] { return trace_single(scene, r16); });
-        const double p4 = mrays_per_s("packet4", r4.size(), reps, ref4,
-                                      [&] { return trace_packets<4>(scene, r4); });
-        const double p8 = mrays_per_s("packet8", r8.size(), reps, ref8,
-                                      [&] { return trace_packets<8>(scene, r8); });
-        const double p16 = mrays_per_s("packet16", r16.size(), reps, ref16,
-                                       [&] { return trace_packets<16>(scene, r16); });
-        const double g16 = mrays_per_s("group16", r64.size(), reps, ref64,
-                                       [&] { return trace_groups<16>(scene, r64); });
-        const double stream = mrays_per_s("stream", r16.size(), reps, ref16,
-                                          [&] { return trace_stream(scene, r16); });
-        std::printf("| %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f |\n", name, single, p4, p8, p16,
-                    g16, stream);
-    };
-    row("primary", primary_rays(view, options.size, 4), primary_rays(view, options.size, 8),
-        primary16, primary_rays(view, options.size, 64));
-    row("diffuse, pixel order", diffuse, diffuse, diffuse, diffuse);
-    row("diffuse, shuffled", shuffled, shuffled, shuffled, shuffled);
+    for (const TableForm& t : kTableForms)
+        std::printf(" %s |", t.form.name);
+    std::printf("\n|---|");
+    for (std::size_t i = 0; i < std::size(kTableForms); ++i)
+        std::printf("---|");
+    std::printf("\n");
+    print_speed_row("primary", scene, options.reps,
+                    [&](int order) -> const std::vector<Ray>& { return primary[order]; });
+    print_speed_row("diffuse, pixel order", scene, options.reps,
+                    [&](int) -> const std::vector<Ray>& { return diffuse; });
+    print_speed_row("diffuse, shuffled", scene, options.reps,
+                    [&](int) -> const std::vector<Ray>& { return shuffled; });
 }
 
 } // namespace
