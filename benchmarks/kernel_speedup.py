@@ -3,21 +3,23 @@
 
     kdpack-bench-kernels --benchmark_repetitions=9 --benchmark_report_aggregates_only=true \\
         --benchmark_out=kernels.json --benchmark_out_format=json
-    kernel_speedup.py kernels.json [--callgrind path/to/kdpack-bench-kernels]
+    kernel_speedup.py kernels.json [--callgrind path/to/kdpack-count-instructions]
 
 Prints a Markdown table: per kernel, width and ISA, the median ray-primitive tests per second
 over the repetitions, their spread, the speedup over the scalar reference of the same kernel
-and width (ratio of the medians), and with --callgrind the instructions per test counted by
-valgrind's callgrind (noise-free, unlike the times on a shared machine). The spread is the
-coefficient of variation across repetitions when the JSON holds only aggregates, else the
-min-max range. ISAs valgrind cannot execute (AVX-512 in valgrind <= 3.22) show "n/a".
+and width (ratio of the medians), and with --callgrind the instructions per test of the same
+kernel rounds counted by valgrind's callgrind in kdpack-count-instructions (noise-free, unlike
+the times on a shared machine). The spread is the coefficient of variation across repetitions
+when the JSON holds only aggregates, else the min-max range. ISAs valgrind cannot execute
+(AVX-512 in valgrind <= 3.22) show "n/a".
 """
 import argparse
 import json
 import re
 import statistics
-import subprocess
 import sys
+
+import callgrind_cases
 
 NAME = re.compile(r"^(?P<kernel>[a-z_]+)/w(?P<width>\d+)/(?P<isa>[a-z0-9]+)$")
 
@@ -52,36 +54,25 @@ def read_rates(path):
     return rates
 
 
-def callgrind_pattern(kernel, width, isa):
-    """The function valgrind --toggle-collect must match: the entry point the table calls."""
-    if isa == "scalar":
-        return f"*kdpack::simd::scalar::*::{kernel}<{width}>(*"
-    return f"*kdpack::simd::{isa}::{kernel}(*"
-
-
-def instructions_per_test(binary, name, rounds=10):
-    """Ir collected inside the kernel over `rounds` rounds, per test; None if not runnable."""
-    m = NAME.match(name)
-    pattern = callgrind_pattern(m["kernel"], m["width"], m["isa"])
-    run = subprocess.run(
-        ["valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null",
-         f"--toggle-collect={pattern}", binary, f"--count={name}", f"--rounds={rounds}"],
-        capture_output=True, text=True)
-    tests = re.search(r" tests=(\d+)", run.stdout)
-    collected = re.search(r"Collected : (\d+)", run.stderr)
-    if run.returncode != 0 or not tests or not collected:
-        return None
-    ir = int(collected.group(1))
-    if ir == 0:
-        sys.exit(f"{name}: callgrind collected nothing; pattern {pattern!r} matched no function")
-    return ir / int(tests.group(1))
+def instructions_per_test(binary, width, isa):
+    """{kernel: instructions per test} of the W-wide kernels of `isa`; {} where valgrind or
+    the machine cannot run them."""
+    if isa not in ("scalar", "sse4", "avx2") or not callgrind_cases.valgrind_available():
+        return {}
+    try:
+        cases = callgrind_cases.count_cases(
+            [binary, "--isa", isa, "--width", str(width), "--only", "kernels"], isa)
+    except callgrind_cases.UnsupportedIsa:
+        return {}
+    return {name.split("/", 1)[1]: case.per_unit() for name, case in cases.items()}
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("json", help="--benchmark_out JSON of kdpack-bench-kernels")
     parser.add_argument("--callgrind", metavar="BINARY",
-                        help="also count instructions per test with callgrind in BINARY")
+                        help="also count instructions per test with callgrind, BINARY being "
+                        "kdpack-count-instructions")
     args = parser.parse_args()
 
     rates = read_rates(args.json)
@@ -95,6 +86,7 @@ def main():
         rule += "---:|"
     print(header)
     print(rule)
+    counts = {}  # (width, isa) -> {kernel: instructions per test}
     for name in names:
         m = NAME.match(name)
         rate, spread = rates[name]
@@ -103,7 +95,10 @@ def main():
         row = (f"| {m['kernel']} | {m['width']} | {m['isa']} | {rate / 1e6:,.0f} M | {spread} "
                f"| {speedup} |")
         if args.callgrind:
-            ipt = instructions_per_test(args.callgrind, name)
+            key = (int(m["width"]), m["isa"])
+            if key not in counts:
+                counts[key] = instructions_per_test(args.callgrind, *key)
+            ipt = counts[key].get(m["kernel"])
             row += f" {ipt:.1f} |" if ipt is not None else " n/a |"
         print(row, flush=True)
 

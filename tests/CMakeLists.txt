@@ -37,7 +37,7 @@ endfunction()
 
 # tools/ tests the tools layer itself (label tools); other folders guard their few tests that
 # use it.
-set(areas kernels simd accel reliability package examples bench)
+set(areas kernels simd vectorization accel reliability package examples bench)
 if(TARGET kdpack_tools)
   list(APPEND areas tools)
 endif()
