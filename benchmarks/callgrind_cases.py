@@ -57,12 +57,15 @@ def valgrind_available():
 def function_key(name):
     """A demangled name without its return type and parameter list, which tells
     instantiations apart but keeps the keys readable: the part between the last space and the
-    first '(' outside template arguments, braces and operator names ('(anonymous namespace)'
-    is part of the name)."""
+    first '(' outside template arguments, braces, operator names and GCC's vector types
+    ('(anonymous namespace)' is part of the name)."""
     depth, i, start = 0, 0, 0
     while i < len(name):
         if name.startswith("(anonymous namespace)", i):
             i += len("(anonymous namespace)")
+            continue
+        if name.startswith("__vector(", i):  # GCC's vector types: "float __vector(8)"
+            i = name.index(")", i) + 1
             continue
         if name.startswith("operator", i) and (i == 0 or not (name[i - 1].isalnum()
                                                                or name[i - 1] == "_")):
