@@ -8,12 +8,13 @@
 #   make fuzz      build the libFuzzer targets (clang) in build-fuzz and run each FUZZ_SECONDS
 #   make fuzz-smoke  the same build, each target only replays its committed seed corpus
 #   make vectorization-check  ctest -L vectorization with VECTORIZATION_CXX (default clang++-14)
+#   make vectorization-baseline  re-record the instruction-count baseline of g++ and clang++-14
 BUILD ?= build
 JOBS ?= 2
 CMAKE_FLAGS ?=
 
 .PHONY: deps configure build test bench clean sanitize tsan lint fuzz-build fuzz fuzz-smoke \
-        vectorization-check
+        vectorization-check vectorization-baseline
 
 deps:
 	bash cmake/install-deps.sh
@@ -111,15 +112,33 @@ fuzz-smoke: fuzz-build
 	bash tests/fuzz/run.sh $(FUZZ_BUILD) 0 $(FUZZ_TARGETS)
 
 # The vectorization label (SIMD == scalar on every ISA, the object-code guard of the kernels and
-# the traversal) with another compiler, in its own tree, building only what the label runs:
+# the traversal, the instruction counts) with another compiler, in its own tree, building only
+# what the label runs:
 #   make vectorization-check VECTORIZATION_CXX=clang++-14   (docs/vectorization.md)
 VECTORIZATION_CXX ?= clang++-14
 VECTORIZATION_BUILD ?= build-vectorization-$(notdir $(VECTORIZATION_CXX))
+VECTORIZATION_CONFIGURE = -DCMAKE_BUILD_TYPE=Release -DKDPACK_BUILD_BENCHMARKS=OFF \
+  -DKDPACK_BUILD_EXAMPLES=OFF -DKDPACK_WITH_TOOLS=OFF -DKDPACK_WITH_EMBREE=OFF $(CMAKE_FLAGS)
 
 vectorization-check:
 	bash cmake/install-deps.sh clang
-	cmake -S . -B $(VECTORIZATION_BUILD) -DCMAKE_BUILD_TYPE=Release \
-	  -DCMAKE_CXX_COMPILER=$(VECTORIZATION_CXX) -DKDPACK_BUILD_BENCHMARKS=OFF \
-	  -DKDPACK_BUILD_EXAMPLES=OFF -DKDPACK_WITH_TOOLS=OFF -DKDPACK_WITH_EMBREE=OFF $(CMAKE_FLAGS)
+	cmake -S . -B $(VECTORIZATION_BUILD) -DCMAKE_CXX_COMPILER=$(VECTORIZATION_CXX) \
+	  $(VECTORIZATION_CONFIGURE)
 	cmake --build $(VECTORIZATION_BUILD) -j$(JOBS) --target kdpack_vectorization_tests
 	ctest --test-dir $(VECTORIZATION_BUILD) --output-on-failure -j$(JOBS) -L vectorization
+
+# Re-records tests/vectorization/instruction_baseline.json (the instruction-count guard) for
+# every compiler of BASELINE_CXX, each in its vectorization-check tree; review the diff and
+# commit it. It fails, rather than skips, where a count cannot be taken (no valgrind, an ISA
+# this machine lacks).
+BASELINE_CXX ?= g++ clang++-14
+
+vectorization-baseline:
+	bash cmake/install-deps.sh clang
+	for cxx in $(BASELINE_CXX); do \
+	  dir=build-vectorization-$$(basename $$cxx); \
+	  cmake -S . -B $$dir -DCMAKE_CXX_COMPILER=$$cxx $(VECTORIZATION_CONFIGURE) && \
+	  cmake --build $$dir -j$(JOBS) --target kdpack-count-instructions && \
+	  KDPACK_UPDATE_INSTRUCTION_BASELINE=1 ctest --test-dir $$dir --output-on-failure \
+	    -L instructions || exit 1; \
+	done

@@ -17,6 +17,7 @@ packages=(
   libassimp-dev zlib1g-dev           # mesh loaders
   libstb-dev libcxxopts-dev          # PNG output, command-line flags (tools)
   python3 python3-matplotlib         # benchmark plots
+  valgrind                           # the instruction-count guard (tests/vectorization)
 )
 for group in "$@"; do
   case "$group" in
