@@ -9,12 +9,13 @@
 #   make fuzz-smoke  the same build, each target only replays its committed seed corpus
 #   make vectorization-check  ctest -L vectorization with VECTORIZATION_CXX (default clang++-14)
 #   make vectorization-baseline  re-record the instruction-count baseline of g++ and clang++-14
+#   make vectorization-report    kernels and traversal per compiler and ISA (docs/vectorization.md)
 BUILD ?= build
 JOBS ?= 2
 CMAKE_FLAGS ?=
 
 .PHONY: deps configure build test bench clean sanitize tsan lint fuzz-build fuzz fuzz-smoke \
-        vectorization-check vectorization-baseline
+        vectorization-check vectorization-baseline vectorization-report
 
 deps:
 	bash cmake/install-deps.sh
@@ -142,3 +143,26 @@ vectorization-baseline:
 	  KDPACK_UPDATE_INSTRUCTION_BASELINE=1 ctest --test-dir $$dir --output-on-failure \
 	    -L instructions || exit 1; \
 	done
+
+# The vectorization report (docs/vectorization.md, "The report"): a Release build per
+# compiler of REPORT_CXX in build-report-<compiler>, only the three programs it runs, then
+# benchmarks/vectorization_report.py over them into REPORT_DIR (report.md, report.json,
+# plots). Times need a quiet machine; REPORT_ARGS=--quick checks that it runs (tiny sizes, one
+# repetition), REPORT_ARGS=--instructions-only takes only the load-independent counts.
+# python3-matplotlib is a Debian package: the system python3, not one first on PATH.
+REPORT_CXX ?= g++ clang++-14
+REPORT_DIR ?= out/vectorization-report
+REPORT_ARGS ?=
+REPORT_PYTHON ?= /usr/bin/python3
+REPORT_TARGETS = kdpack-bench-kernels kdpack-traversal-stats kdpack-count-instructions
+
+vectorization-report:
+	bash cmake/install-deps.sh clang
+	for cxx in $(REPORT_CXX); do \
+	  dir=build-report-$$(basename $$cxx); \
+	  cmake -S . -B $$dir -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=$$cxx \
+	    -DKDPACK_BUILD_EXAMPLES=OFF -DKDPACK_WITH_EMBREE=OFF $(CMAKE_FLAGS) && \
+	  cmake --build $$dir -j$(JOBS) --target $(REPORT_TARGETS) || exit 1; \
+	done
+	$(REPORT_PYTHON) benchmarks/vectorization_report.py --out $(REPORT_DIR) $(REPORT_ARGS) \
+	  $(foreach cxx,$(REPORT_CXX),build-report-$(notdir $(cxx)))
