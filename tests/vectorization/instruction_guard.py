@@ -46,13 +46,17 @@ def skip(message, updating):
 
 
 def source_revision(path):
-    """`git describe --always --dirty` of the folder holding `path`, or 'unknown'."""
+    """The commit of the sources, with "-dirty" if files other than the baseline `path`
+    differ from it (recording one ISA changes the baseline before the next), or 'unknown'."""
+    git = ["git", "-C", os.path.dirname(path)]
     try:
-        return subprocess.run(["git", "-C", os.path.dirname(path), "describe", "--always",
-                               "--dirty"], capture_output=True, text=True,
-                              check=True).stdout.strip()
+        commit = subprocess.run([*git, "rev-parse", "--short", "HEAD"], capture_output=True,
+                                text=True, check=True).stdout.strip()
+        changed = subprocess.run([*git, "diff", "--quiet", "HEAD", "--", ":/",
+                                  f":(exclude){os.path.basename(path)}"]).returncode != 0
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
+    return commit + ("-dirty" if changed else "")
 
 
 def recorded(case):
