@@ -24,7 +24,6 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
-#include <ranges>
 #include <span>
 #include <utility>
 
@@ -252,12 +251,14 @@ void set_watertight_lane(WatertightBlock<M>& block, int lane, const WatertightTr
 template <int M>
 std::size_t append_watertight_blocks(WatertightBlockVector<M>& out,
                                      std::span<const WatertightTriangle> tris) {
-    const auto finite = [](const WatertightTriangle& t) {
-        return is_finite(t.a) && is_finite(t.b) && is_finite(t.c);
+    // A triangle with a non-finite vertex gets no axis of the three groups, so it is skipped
+    // (a filter view here would not compile with Clang 14 on libstdc++ 12's ranges).
+    const auto axis_or_none = [](const WatertightTriangle& t) {
+        const bool finite = is_finite(t.a) && is_finite(t.b) && is_finite(t.c);
+        return finite ? t.plane.k : std::uint32_t{3};
     };
     return detail::append_grouped_by_axis(
-        out, tris | std::views::filter(finite),
-        [](const WatertightTriangle& t) { return t.plane.k; },
+        out, tris, axis_or_none,
         [](WatertightBlock<M>& block) {
             for (int i = 0; i < M; ++i)
                 detail::set_watertight_lane(block, i, WatertightTriangle{});
