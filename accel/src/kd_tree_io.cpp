@@ -187,10 +187,11 @@ void read_array(ByteSource& in, Hash64& hash, AlignedVector<T>& out, std::uint64
 
 /// The content checks that keep every traversal inside the arrays (and the report honest):
 /// see the file comment of kd_tree_io.hpp.
-/// Bit for bit: a NaN offset in a file must not compare unequal and pass as "different".
+/// Bit for bit: the builder copies the plane from the terms.
 bool same_plane(const TrianglePlane& plane, const PrecomputedTriangle& terms) {
-    const TrianglePlane expected{terms.n_u, terms.n_v, terms.n_d, terms.k};
-    return std::memcmp(&plane, &expected, sizeof plane) == 0;
+    const auto bits = [](float v) { return std::bit_cast<std::uint32_t>(v); };
+    return bits(plane.n_u) == bits(terms.n_u) && bits(plane.n_v) == bits(terms.n_v) &&
+           bits(plane.n_d) == bits(terms.n_d) && plane.k == terms.k;
 }
 
 void check_tree(const KdTree& tree, const KdBuildReport& report, const MeshDigest& mesh,
