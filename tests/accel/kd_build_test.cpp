@@ -147,7 +147,9 @@ TEST(KdBuild, PerfectSplitsBeatBoxClassification) {
 
 template <class T>
 bool same_bytes(std::span<const T> a, std::span<const T> b) {
-    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size_bytes()) == 0;
+    // memcmp of an empty array's null data() is undefined, even for 0 bytes.
+    return a.size() == b.size() &&
+           (a.empty() || std::memcmp(a.data(), b.data(), a.size_bytes()) == 0);
 }
 
 bool same_tree(const KdTree& a, const KdTree& b) {

@@ -92,7 +92,7 @@ struct Parts {
 template <class T>
 std::vector<T> take(const Bytes& bytes, std::size_t& at, std::uint64_t count) {
     std::vector<T> out(count);
-    std::memcpy(out.data(), bytes.data() + at, count * sizeof(T));
+    if (count > 0) std::memcpy(out.data(), bytes.data() + at, count * sizeof(T));
     at += count * sizeof(T);
     at += -at % 64;
     return out;
@@ -166,7 +166,9 @@ void expect_same_tree(const Scene& a, const Scene& b) {
     const KdTree& x = detail::scene_tree(a);
     const KdTree& y = detail::scene_tree(b);
     const auto same = [](auto p, auto q) {
-        return p.size() == q.size() && std::memcmp(p.data(), q.data(), p.size_bytes()) == 0;
+        // memcmp of an empty array's null data() is undefined, even for 0 bytes.
+        return p.size() == q.size() &&
+               (p.empty() || std::memcmp(p.data(), q.data(), p.size_bytes()) == 0);
     };
     EXPECT_TRUE(same(x.nodes(), y.nodes()));
     EXPECT_TRUE(same(x.triangles(), y.triangles()));
