@@ -26,7 +26,8 @@ struct IsaTraits<Isa::sse4> {
 
 template <>
 struct IsaTraits<Isa::avx2> {
-    /// fma3<avx2>, not plain avx2: only this arch's fma() is fused (../shared/STYLE.md, "xsimd 8.1").
+    /// fma3<avx2>, not plain avx2: only this arch's fma() is fused (../shared/STYLE.md,
+    /// "xsimd 8.1").
     using Arch = xsimd::fma3<xsimd::avx2>;
     static constexpr int kWidth = 8;
 };

@@ -1,4 +1,5 @@
-// The few things xsimd 8.1 lacks, in one place (../shared/STYLE.md, "xsimd 8.1 - things that bite").
+// The few things xsimd 8.1 lacks, in one place (../shared/STYLE.md, "xsimd 8.1 - things that
+// bite").
 //
 //   - batch_bool <-> lane bitmask: 8.1 has no batch_bool::mask() / from_mask(); SSE and AVX
 //     use movemask on the underlying register, AVX-512 masks already are bitmasks (kmask).

@@ -1,7 +1,7 @@
 // Deterministic procedural meshes for tests and benchmarks: closed spheres and slivers for the
-// watertightness gates (docs/robustness.md), soups and grids for the brute-force equivalence tests, and the
-// benchmark driver's built-in default scene. Same arguments, same triangles, on every machine
-// (kdpack::tools::Rng, no std distributions). y is up, as in the shared scenes.
+// watertightness gates (docs/robustness.md), soups and grids for the brute-force equivalence tests,
+// and the benchmark driver's built-in default scene. Same arguments, same triangles, on every
+// machine (kdpack::tools::Rng, no std distributions). y is up, as in the shared scenes.
 #pragma once
 
 #include <cstddef>

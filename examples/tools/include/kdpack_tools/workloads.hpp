@@ -1,8 +1,8 @@
 // Secondary ray workloads generated from primary hits: shadow rays to a point light, ambient
-// occlusion rays and diffuse bounce rays (docs/scenes.md, "Workloads: workloads.hpp"). Every generator is deterministic
-// (ray i's random numbers depend only on the seed and the index of its primary ray, so the
-// result does not depend on thread count or order) and writes plain std::vector<kdpack::Ray>
-// buffers that any engine can trace.
+// occlusion rays and diffuse bounce rays (docs/scenes.md, "Workloads: workloads.hpp"). Every
+// generator is deterministic (ray i's random numbers depend only on the seed and the index of its
+// primary ray, so the result does not depend on thread count or order) and writes plain
+// std::vector<kdpack::Ray> buffers that any engine can trace.
 //
 // Self-intersection: a secondary ray starts at the hit point moved along the geometric normal,
 // to the side the primary ray came from, by `epsilon`. offset_epsilon() gives
