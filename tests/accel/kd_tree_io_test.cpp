@@ -30,6 +30,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using Bytes = std::vector<std::byte>;
+using test::error_code_of;
 using test::TestMesh;
 
 /// A folder of its own for each test, removed afterwards.
@@ -136,22 +137,9 @@ Bytes join(const Parts& p) {
     return bytes;
 }
 
-/// The code (and message) of the kdpack::Error that `make` throws; fails if it throws none.
-template <class Make>
-ErrorCode error_of(Make&& make, std::string* message = nullptr) {
-    try {
-        make();
-    } catch (const Error& e) {
-        if (message) *message = e.what();
-        return e.code();
-    }
-    ADD_FAILURE() << "expected kdpack::Error";
-    return ErrorCode::invalid_argument;
-}
-
 /// The error of loading `bytes` from memory (the reader every file goes through).
 ErrorCode read_error(const Bytes& bytes, std::string* message = nullptr) {
-    return error_of([&] { detail::load_kd_tree(std::span<const std::byte>(bytes)); }, message);
+    return error_code_of([&] { detail::load_kd_tree(std::span<const std::byte>(bytes)); }, message);
 }
 
 SceneOptions with_threads(int threads, bool watertight = false) {
@@ -399,21 +387,22 @@ TEST_F(SavedTree, MissingUnreadableAndUnwritablePathsAreIoErrors) {
     const TestMesh mesh = small_mesh();
     const Scene scene(mesh.view());
     std::string message;
-    EXPECT_EQ(error_of([&] { Scene::load(file("absent"), mesh.view()); }, &message), ErrorCode::io);
+    EXPECT_EQ(error_code_of([&] { Scene::load(file("absent"), mesh.view()); }, &message),
+              ErrorCode::io);
     EXPECT_NE(message.find("absent"), std::string::npos) << message;
     fs::create_directories(file("folder"));
-    EXPECT_EQ(error_of([&] { Scene::load(file("folder"), mesh.view()); }), ErrorCode::io);
-    EXPECT_EQ(error_of([&] { scene.save(file("no/such/folder/tree")); }), ErrorCode::io);
-    EXPECT_EQ(error_of([&] { scene.save(file("folder")); }), ErrorCode::io);
+    EXPECT_EQ(error_code_of([&] { Scene::load(file("folder"), mesh.view()); }), ErrorCode::io);
+    EXPECT_EQ(error_code_of([&] { scene.save(file("no/such/folder/tree")); }), ErrorCode::io);
+    EXPECT_EQ(error_code_of([&] { scene.save(file("folder")); }), ErrorCode::io);
     EXPECT_TRUE(fs::is_directory(file("folder")));
 }
 
 TEST_F(SavedTree, SceneWithoutAMeshCannotBeSaved) {
-    EXPECT_EQ(error_of([&] { Scene().save(file("tree")); }), ErrorCode::invalid_argument);
+    EXPECT_EQ(error_code_of([&] { Scene().save(file("tree")); }), ErrorCode::invalid_argument);
     const TestMesh mesh = small_mesh();
     Scene scene(mesh.view());
     const Scene moved = std::move(scene);
-    EXPECT_EQ(error_of([&] { scene.save(file("tree")); }), ErrorCode::invalid_argument);
+    EXPECT_EQ(error_code_of([&] { scene.save(file("tree")); }), ErrorCode::invalid_argument);
     EXPECT_FALSE(fs::exists(file("tree")));
     moved.save(file("tree"));
     EXPECT_TRUE(fs::exists(file("tree")));
@@ -434,7 +423,7 @@ TEST_F(SavedTree, TruncatedOrExtendedFilesAreInvalid) {
     EXPECT_NE(message.find("after its end"), std::string::npos) << message;
     // Through the file API as well.
     write_bytes(file("cut"), Bytes(bytes.begin(), bytes.begin() + 1000));
-    EXPECT_EQ(error_of([&] { Scene::load(file("cut"), mesh.view()); }, &message),
+    EXPECT_EQ(error_code_of([&] { Scene::load(file("cut"), mesh.view()); }, &message),
               ErrorCode::invalid_file);
     EXPECT_NE(message.find("truncated"), std::string::npos) << message;
 }
@@ -460,9 +449,9 @@ TEST_F(SavedTree, EveryCorruptByteIsCaught) {
     bad[bad.size() / 2] ^= std::byte{1};
     write_bytes(file("bad"), bad);
     std::string message;
-    EXPECT_EQ(
-        error_of([&] { Scene::load(file("bad"), mesh.view(), with_threads(0, true)); }, &message),
-        ErrorCode::invalid_file);
+    EXPECT_EQ(error_code_of([&] { Scene::load(file("bad"), mesh.view(), with_threads(0, true)); },
+                            &message),
+              ErrorCode::invalid_file);
     EXPECT_NE(message.find("checksum"), std::string::npos) << message;
 }
 
@@ -655,7 +644,7 @@ TEST_F(SavedTree, AnotherMeshOrOtherOptionsAreStale) {
     const fs::path tree = file("tree");
     std::string message;
     const auto stale = [&](const MeshView& m, const SceneOptions& o) {
-        return error_of([&] { Scene::load(tree, m, o); }, &message);
+        return error_code_of([&] { Scene::load(tree, m, o); }, &message);
     };
 
     TestMesh moved = mesh;
@@ -710,8 +699,8 @@ TEST_F(SavedTree, StrictLoadRejectsWhatAStrictBuildRejects) {
     SceneOptions strict;
     strict.strict = true;
     std::string built, loaded;
-    EXPECT_EQ(error_of([&] { Scene(mesh.view(), strict); }, &built), ErrorCode::invalid_mesh);
-    EXPECT_EQ(error_of([&] { Scene::load(file("tree"), mesh.view(), strict); }, &loaded),
+    EXPECT_EQ(error_code_of([&] { Scene(mesh.view(), strict); }, &built), ErrorCode::invalid_mesh);
+    EXPECT_EQ(error_code_of([&] { Scene::load(file("tree"), mesh.view(), strict); }, &loaded),
               ErrorCode::invalid_mesh);
     EXPECT_EQ(built, loaded);
     EXPECT_EQ(Scene::load(file("tree"), mesh.view()).report().triangles.non_finite, 1u);

@@ -18,20 +18,9 @@
 namespace kdpack {
 namespace {
 
-constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+using test::error_code_of;
 
-/// Runs `make` and returns the code of the kdpack::Error it throws (fails if none).
-template <class Make>
-ErrorCode error_code_of(Make&& make, std::string* message = nullptr) {
-    try {
-        make();
-    } catch (const Error& e) {
-        if (message) *message = e.what();
-        return e.code();
-    }
-    ADD_FAILURE() << "expected kdpack::Error";
-    return ErrorCode::io;
-}
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
 /// Two triangles: a unit square in z = 0 (prims 0 and 1).
 struct Square {

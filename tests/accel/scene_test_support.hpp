@@ -6,10 +6,12 @@
 #include <cstring>
 #include <limits>
 #include <random>
+#include <string>
 #include <utility>
 #include <vector>
 
 #include "kd_test_support.hpp"
+#include "kdpack/error.hpp"
 #include "kdpack/isa.hpp"
 #include "kdpack/packet.hpp"
 #include "kdpack/ray.hpp"
@@ -17,6 +19,20 @@
 #include "scene_state.hpp"
 
 namespace kdpack::test {
+
+/// Runs `make` and returns the code (and message) of the kdpack::Error it throws; fails the
+/// test if it throws none.
+template <class Make>
+ErrorCode error_code_of(Make&& make, std::string* message = nullptr) {
+    try {
+        make();
+    } catch (const Error& e) {
+        if (message) *message = e.what();
+        return e.code();
+    }
+    ADD_FAILURE() << "expected kdpack::Error";
+    return ErrorCode::invalid_argument;
+}
 
 /// Every ISA this CPU and OS run, scalar first.
 inline std::vector<Isa> runnable_isas() {
