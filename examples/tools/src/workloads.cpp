@@ -108,18 +108,8 @@ SecondaryRays ao_rays(const MeshView& mesh, std::span<const Ray> primary, std::s
 
 SecondaryRays diffuse_rays(const MeshView& mesh, std::span<const Ray> primary,
                            std::span<const Hit> hits, float epsilon, std::uint64_t seed) {
-    check_sizes(primary, hits, mesh);
-    SecondaryRays out;
-    for (std::size_t i = 0; i < hits.size(); ++i) {
-        if (!hits[i].valid()) continue;
-        const Surface s = surface_at(mesh, primary[i], hits[i]);
-        Rng rng = rng_for(seed, i);
-        const float u1 = rng.uniform(), u2 = rng.uniform();
-        out.rays.push_back(
-            Ray::half_line(s.point + epsilon * s.normal, cosine_direction(s.normal, u1, u2)));
-        out.primary.push_back(static_cast<std::uint32_t>(i));
-    }
-    return out;
+    // One unbounded cosine ray per hit: the AO generator's first ray, without its length.
+    return ao_rays(mesh, primary, hits, epsilon, kInfinity, seed, 1);
 }
 
 } // namespace kdpack::tools
