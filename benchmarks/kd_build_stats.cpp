@@ -26,6 +26,7 @@
 #include <cxxopts.hpp>
 
 #include "kdpack/scene.hpp"
+#include "kdpack_tools/command_line.hpp"
 #include "kdpack_tools/mesh_io.hpp"
 #include "kdpack_tools/random.hpp"
 
@@ -44,7 +45,7 @@ struct Options {
     std::vector<std::string> meshes;
 };
 
-/// The command line; nullopt after --help. Throws (cxxopts or std::invalid_argument) on a bad
+/// The command line; nullopt after --help. Throws std::invalid_argument on a bad
 /// option or value; the build options' ranges are checked by the build itself.
 std::optional<Options> parse(int argc, char** argv) {
     Options o;
@@ -76,11 +77,7 @@ std::optional<Options> parse(int argc, char** argv) {
     // clang-format on
     cli.parse_positional({"meshes"});
     cli.positional_help("[mesh files...]");
-    const auto parsed = cli.parse(argc, argv);
-    if (parsed.count("help") != 0) {
-        std::cout << cli.help() << '\n';
-        return std::nullopt;
-    }
+    if (!tools::parse_command_line(cli, argc, argv)) return std::nullopt;
     if (soup > 0) {
         o.scaling_max = soup;
         o.scaling_only_max = true;

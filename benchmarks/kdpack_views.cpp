@@ -21,6 +21,7 @@
 #include "kdpack/error.hpp"
 #include "kdpack/scene.hpp"
 #include "kdpack_tools/camera.hpp"
+#include "kdpack_tools/command_line.hpp"
 #include "kdpack_tools/mesh_io.hpp"
 #include "kdpack_tools/output_files.hpp"
 #include "kdpack_tools/parallel.hpp"
@@ -60,19 +61,9 @@ std::optional<ViewsOptions> parse_options(int argc, char** argv) {
     // clang-format on
     spec.parse_positional({"out", "size", "scene", "camera"});
     spec.positional_help("OUT_DIR [SIZE [MESH_FILE [CAMERA]]]").show_positional_help();
-    const cxxopts::ParseResult result = [&] {
-        try {
-            return spec.parse(argc, argv);
-        } catch (const cxxopts::exceptions::exception& e) {
-            throw std::invalid_argument(e.what());
-        }
-    }();
-    if (result.count("help") != 0) {
-        std::printf("%s\n", spec.help().c_str());
-        return std::nullopt;
-    }
-    if (!result.unmatched().empty())
-        throw std::invalid_argument("unexpected argument '" + result.unmatched().front() + "'");
+    const std::optional<cxxopts::ParseResult> parsed = tools::parse_command_line(spec, argc, argv);
+    if (!parsed) return std::nullopt;
+    const cxxopts::ParseResult& result = *parsed;
     if (result.count("out") == 0) throw std::invalid_argument("no OUT_DIR (--out) given");
 
     ViewsOptions options;

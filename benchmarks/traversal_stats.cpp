@@ -41,6 +41,7 @@
 
 #include "kdpack/kdpack.hpp"
 #include "kdpack_tools/camera.hpp"
+#include "kdpack_tools/command_line.hpp"
 #include "kdpack_tools/mesh_io.hpp"
 #include "kdpack_tools/procedural.hpp"
 #include "kdpack_tools/random.hpp"
@@ -58,7 +59,7 @@ struct Options {
     std::vector<std::string> scenes;
 };
 
-/// The command line; nullopt after --help. Throws (cxxopts or std::invalid_argument) on a bad
+/// The command line; nullopt after --help. Throws std::invalid_argument on a bad
 /// option or value.
 std::optional<Options> parse(int argc, char** argv) {
     Options o;
@@ -79,11 +80,7 @@ std::optional<Options> parse(int argc, char** argv) {
     // clang-format on
     cli.parse_positional({"scenes"});
     cli.positional_help("[scene files, shared scene names or \"default\"...]");
-    const auto parsed = cli.parse(argc, argv);
-    if (parsed.count("help") != 0) {
-        std::cout << cli.help() << '\n';
-        return std::nullopt;
-    }
+    if (!tools::parse_command_line(cli, argc, argv)) return std::nullopt;
     if (!isa.empty()) {
         o.isa = parse_isa(isa);
         if (!o.isa) throw std::invalid_argument("--isa '" + isa + "' is not a kdpack ISA");

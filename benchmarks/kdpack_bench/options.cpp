@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <iostream>
 #include <stdexcept>
 
 #include <cxxopts.hpp>
 
+#include "kdpack_tools/command_line.hpp"
 #include "kdpack_tools/output_files.hpp"
 
 namespace kdpack::bench {
@@ -52,14 +52,9 @@ std::optional<Options> parse_options(int argc, char** argv) {
         ("q,quiet", "no progress lines on stderr", cxxopts::value(o.quiet))
         ("h,help", "print this help");
     // clang-format on
-    const auto parsed = cli.parse(argc, argv);
-    if (parsed.count("help") != 0) {
-        std::cout << cli.help() << '\n';
-        return std::nullopt;
-    }
-    require(parsed.unmatched().empty(),
-            "unexpected argument '" +
-                (parsed.unmatched().empty() ? std::string() : parsed.unmatched()[0]) + "'");
+    const std::optional<cxxopts::ParseResult> result = tools::parse_command_line(cli, argc, argv);
+    if (!result) return std::nullopt;
+    const cxxopts::ParseResult& parsed = *result;
     if (parsed.count("workload") != 0) {
         for (const std::string& name : parsed["workload"].as<std::vector<std::string>>()) {
             const auto& known = all_workloads();

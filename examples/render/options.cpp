@@ -1,12 +1,12 @@
 #include "options.hpp"
 
-#include <cstdio>
 #include <stdexcept>
 
 #include <cxxopts.hpp>
 
 #include "kdpack/error.hpp"
 #include "kdpack_tools/camera.hpp"
+#include "kdpack_tools/command_line.hpp"
 #include "kdpack_tools/output_files.hpp"
 
 namespace kdpack::render {
@@ -72,19 +72,9 @@ std::optional<RenderOptions> parse_options(int argc, char** argv) {
         ("h,help", "print this help");
     // clang-format on
     spec.positional_help("");
-    cxxopts::ParseResult result = [&] {
-        try {
-            return spec.parse(argc, argv);
-        } catch (const cxxopts::exceptions::exception& e) {
-            throw std::invalid_argument(e.what());
-        }
-    }();
-    if (result.count("help") != 0) {
-        std::printf("%s\n", spec.help().c_str());
-        return std::nullopt;
-    }
-    if (!result.unmatched().empty())
-        throw std::invalid_argument("unexpected argument '" + result.unmatched().front() + "'");
+    const std::optional<cxxopts::ParseResult> parsed = tools::parse_command_line(spec, argc, argv);
+    if (!parsed) return std::nullopt;
+    const cxxopts::ParseResult& result = *parsed;
 
     RenderOptions options;
     if (result.count("scene") != 0) {

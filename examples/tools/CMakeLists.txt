@@ -1,11 +1,14 @@
-# kdpack::tools: scene loading, procedural scenes, cameras, ray workloads, PNG output and the
-# Embree adapter. Used by examples, benchmarks and tests; the core library never links it.
+# kdpack::tools: scene loading, procedural scenes, cameras, ray workloads, PNG output, the
+# programs' command lines and the Embree adapter. Used by examples, benchmarks and tests; the
+# core library never links it.
 find_package(assimp CONFIG REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(cxxopts CONFIG REQUIRED)
 find_path(KDPACK_STB_INCLUDE_DIR stb/stb_image_write.h REQUIRED)
 find_library(KDPACK_STB_LIBRARY stb REQUIRED) # libstb-dev: the library holds the implementations
 
 add_library(kdpack_tools STATIC
+  src/command_line.cpp
   src/content.cpp
   src/gzip.cpp
   src/mesh_io.cpp
@@ -23,11 +26,16 @@ add_library(kdpack_tools STATIC
 add_library(kdpack::tools ALIAS kdpack_tools)
 target_include_directories(kdpack_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${KDPACK_STB_INCLUDE_DIR})
-target_link_libraries(kdpack_tools PUBLIC kdpack::internal TBB::tbb PRIVATE assimp::assimp ZLIB::ZLIB
+target_link_libraries(kdpack_tools PUBLIC kdpack::internal TBB::tbb cxxopts::cxxopts PRIVATE assimp::assimp ZLIB::ZLIB
                       ${KDPACK_STB_LIBRARY} kdpack_warnings)
 # shared_scene() falls back to <source>/../shared/scenes/ply when KDPACK_SCENES_DIR is unset.
 set_source_files_properties(src/mesh_io.cpp PROPERTIES
   COMPILE_DEFINITIONS "KDPACK_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
+# cxxopts parses with std::regex, whose libstdc++ 12 code GCC 12 reports as maybe-uninitialized
+# once built with -fsanitize=address: a false positive in the standard library.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_FLAGS MATCHES "-fsanitize=address")
+  set_source_files_properties(src/command_line.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+endif()
 
 # The Embree 3 baseline adapter.
 if(KDPACK_WITH_EMBREE)

@@ -64,4 +64,13 @@ if(TARGET kdpack-build-stats)
   kdpack_add_cli_test(build_stats_save_two_meshes EXIT 2 MATCH "exactly one mesh"
                       ABSENT "tree.kdt" LABELS "bench;fast"
                       COMMAND ${build_stats} ${blocks} ${blocks} --save tree.kdt)
+  # A value that is not a number is an error, not 0 (tools::parse_command_line).
+  kdpack_add_cli_test(build_stats_word_kt EXIT 2
+                      MATCH "kdpack-build-stats: .*abc.*failed to parse" LABELS "bench;fast"
+                      COMMAND ${build_stats} --kt abc ${blocks})
+endif()
+if(TARGET kdpack-traversal-stats)
+  kdpack_add_cli_test(traversal_stats_word_reps EXIT 2
+                      MATCH "kdpack-traversal-stats: .*abc.*failed to parse" LABELS "bench;fast"
+                      COMMAND $<TARGET_FILE:kdpack-traversal-stats> --reps abc default)
 endif()

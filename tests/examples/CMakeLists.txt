@@ -43,4 +43,8 @@ if(KDPACK_BUILD_EXAMPLES AND KDPACK_WITH_TOOLS AND KDPACK_WITH_EMBREE)
   kdpack_add_cli_test(example_render_empty_scene EXIT 2 MATCH "--scene: empty path"
                       NO_MATCH "scene: .*loaded" LABELS "examples"
                       COMMAND $<TARGET_FILE:kdpack-render> --scene= --no-progress)
+  # kdpack-render takes no positional arguments: a stray one is an error, not ignored.
+  kdpack_add_cli_test(example_render_stray_argument EXIT 2 MATCH "unexpected argument 'extra'"
+                      NO_MATCH "scene: .*loaded" LABELS "examples"
+                      COMMAND $<TARGET_FILE:kdpack-render> extra --no-progress)
 endif()
