@@ -63,41 +63,27 @@ Hit hit_of(const RTCRayHit& rh) {
 }
 
 // The Embree packet types and entry points for each width.
+template <class RayHitType, class RayType,
+          void (*Intersect)(const int*, RTCScene, RTCIntersectContext*, RayHitType*),
+          void (*Occluded)(const int*, RTCScene, RTCIntersectContext*, RayType*)>
+struct PacketApi {
+    using RayHit = RayHitType;
+    using Ray = RayType;
+    static void intersect(const int* v, RTCScene s, RTCIntersectContext* c, RayHit* r) {
+        Intersect(v, s, c, r);
+    }
+    static void occluded(const int* v, RTCScene s, RTCIntersectContext* c, Ray* r) {
+        Occluded(v, s, c, r);
+    }
+};
 template <int W>
 struct Packet;
 template <>
-struct Packet<4> {
-    using RayHit = RTCRayHit4;
-    using Ray = RTCRay4;
-    static void intersect(const int* v, RTCScene s, RTCIntersectContext* c, RayHit* r) {
-        rtcIntersect4(v, s, c, r);
-    }
-    static void occluded(const int* v, RTCScene s, RTCIntersectContext* c, Ray* r) {
-        rtcOccluded4(v, s, c, r);
-    }
-};
+struct Packet<4> : PacketApi<RTCRayHit4, RTCRay4, rtcIntersect4, rtcOccluded4> {};
 template <>
-struct Packet<8> {
-    using RayHit = RTCRayHit8;
-    using Ray = RTCRay8;
-    static void intersect(const int* v, RTCScene s, RTCIntersectContext* c, RayHit* r) {
-        rtcIntersect8(v, s, c, r);
-    }
-    static void occluded(const int* v, RTCScene s, RTCIntersectContext* c, Ray* r) {
-        rtcOccluded8(v, s, c, r);
-    }
-};
+struct Packet<8> : PacketApi<RTCRayHit8, RTCRay8, rtcIntersect8, rtcOccluded8> {};
 template <>
-struct Packet<16> {
-    using RayHit = RTCRayHit16;
-    using Ray = RTCRay16;
-    static void intersect(const int* v, RTCScene s, RTCIntersectContext* c, RayHit* r) {
-        rtcIntersect16(v, s, c, r);
-    }
-    static void occluded(const int* v, RTCScene s, RTCIntersectContext* c, Ray* r) {
-        rtcOccluded16(v, s, c, r);
-    }
-};
+struct Packet<16> : PacketApi<RTCRayHit16, RTCRay16, rtcIntersect16, rtcOccluded16> {};
 
 /// Embree loads the valid mask with one aligned vector load (it crashed on a std::array<int,
 /// 16> at a 16-byte address): copy it to packet alignment.
