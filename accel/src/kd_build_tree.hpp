@@ -4,6 +4,7 @@
 //   kd_flatten.cpp       KdBuildTree -> 8-byte KdNodes + leaf-ordered triangle blocks
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <deque>
 #include <span>
@@ -13,6 +14,7 @@
 #include "kd_tree.hpp"
 #include "kdpack/aligned_vector.hpp"
 #include "kdpack/box.hpp"
+#include "kdpack/error.hpp"
 #include "kdpack/kd_build.hpp"
 #include "kdpack/mesh.hpp"
 #include "kdpack/triangle_accel.hpp"
@@ -60,6 +62,9 @@ Box3 clip_box(const Box3& box);
 /// triangles exceeds options.max_memory_bytes, or the machine's memory when that is 0
 /// (kd_memory.cpp).
 void require_build_memory(std::size_t triangles, const KdBuildOptions& options);
+
+/// Throws `error` again with its message prefixed by "geometry <geometry>: ".
+[[noreturn]] void rethrow_naming_geometry(const Error& error, std::size_t geometry);
 
 /// Depth limit for `triangle_count` triangles under `options` (see KdBuildOptions::max_depth).
 int kd_depth_limit(std::size_t triangle_count, const KdBuildOptions& options);

@@ -23,7 +23,10 @@
 // Leaves test their referenced triangles one at a time, in storage order, with the scalar
 // projection test (triangle_test.hpp, the reference itself) or, in the watertight mode, the
 // scalar watertight test on the same index: a template parameter, chosen once per ray.
-// Any-hit returns at the first hit.
+// Any-hit returns at the first hit. A closest hit carries the tree's triangle index, turned
+// into the caller's prim, geom and Ng once at the end (KdTree::identify). In a masked tree
+// (KdTree::masked, another template parameter) a triangle whose geometry mask shares no bit
+// with the ray's is skipped before its test.
 #include <algorithm>
 #include <cmath>
 
@@ -61,7 +64,7 @@ bool traceable(const Ray& ray) {
 
 } // namespace
 
-template <bool AnyHit, bool Count, bool Watertight>
+template <bool AnyHit, bool Count, bool Watertight, bool Masked>
 bool KdTree::traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const {
     // Rays are counted as the packet traversal counts its lanes: after the zero directions.
     if (triangles_.empty() || ray.direction == Vec3{}) return false;
@@ -160,6 +163,8 @@ bool KdTree::traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const {
         const std::uint32_t end = node.first_reference() + node.reference_count();
         for (std::uint32_t r = node.first_reference(); r < end; ++r) {
             const std::uint32_t t = references_[r];
+            if constexpr (Masked)
+                if ((ray.mask & triangle_masks_[t]) == 0) continue;
             bool any;
             if constexpr (Watertight)
                 any = kdpack::intersect(watertight_triangles_[t], sheared, hit);
@@ -168,6 +173,7 @@ bool KdTree::traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const {
             if constexpr (Count) ++counted.triangle_tests;
             if (any) {
                 if constexpr (AnyHit) return true;
+                hit.prim = t;
                 found = true;
             }
         }
@@ -185,10 +191,20 @@ bool KdTree::traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const {
     return found;
 }
 
+namespace {
+
+/// The caller's record of a traversal's closest hit on tree triangle closest.prim.
+Hit final_hit(const KdTree& tree, const Hit& closest) {
+    const KdTree::Identity id = tree.identify(closest.prim);
+    return {closest.t, closest.u, closest.v, id.prim, id.geom, id.Ng};
+}
+
+} // namespace
+
 bool KdTree::intersect(Ray& ray, Hit& hit) const {
     Hit closest;
     if (!traverse<false, false>(ray, closest, nullptr)) return false;
-    hit = closest;
+    hit = final_hit(*this, closest);
     ray.tmax = closest.t;
     return true;
 }
@@ -201,7 +217,7 @@ bool KdTree::occluded(const Ray& ray) const {
 bool KdTree::intersect(Ray& ray, Hit& hit, TraversalStats& stats) const {
     Hit closest;
     if (!traverse<false, true>(ray, closest, &stats)) return false;
-    hit = closest;
+    hit = final_hit(*this, closest);
     ray.tmax = closest.t;
     return true;
 }

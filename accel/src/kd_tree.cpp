@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include <tbb/parallel_for.h>
@@ -128,6 +129,10 @@ KdTree KdTree::build(const MeshView& mesh, const KdBuildOptions& options, bool w
     }
     detail::FlatTree flat{tree.nodes_, tree.triangles_, tree.references_};
     detail::flatten_kd_tree(built, tris, tree.bounds_, options, flat, tree.report_);
+    for (KdTriangle& t : tree.triangles_)
+        t.n_k = normal_k(mesh.corner(t.terms.prim, 0), mesh.corner(t.terms.prim, 1),
+                         mesh.corner(t.terms.prim, 2));
+    tree.geometry_starts_.push_back(0);
     tree.watertight_ = watertight;
     if (watertight)
         detail::make_watertight_triangles(tree.triangles_, mesh, tree.watertight_triangles_,
@@ -139,7 +144,95 @@ KdTree KdTree::build(const MeshView& mesh, const KdBuildOptions& options, bool w
     return tree;
 }
 
+namespace {
+
+/// The meshes of several geometries as one: positions one after the other, each mesh's
+/// indices offset by the vertices before it.
+struct ConcatenatedMesh {
+    std::vector<float> positions;
+    std::vector<std::uint32_t> indices;
+
+    explicit ConcatenatedMesh(std::span<const SceneGeometry> geometries) {
+        std::uint64_t floats = 0, index_count = 0;
+        for (const SceneGeometry& g : geometries) {
+            floats += g.mesh.positions.size();
+            index_count += g.mesh.indices.size();
+        }
+        // Indices are uint32 and kInvalidPrim is no triangle.
+        if (floats / 3 > std::uint64_t{1} << 32 || index_count / 3 >= kInvalidPrim)
+            throw Error(ErrorCode::invalid_argument,
+                        "Scene geometries: more than 2^32 vertices or 2^32 - 1 triangles in all");
+        positions.reserve(floats);
+        indices.reserve(index_count);
+        for (const SceneGeometry& g : geometries) {
+            const auto offset = static_cast<std::uint32_t>(positions.size() / 3);
+            positions.insert(positions.end(), g.mesh.positions.begin(), g.mesh.positions.end());
+            for (const std::uint32_t v : g.mesh.indices)
+                indices.push_back(v + offset);
+        }
+    }
+    MeshView view() const { return {positions, indices}; }
+};
+
+} // namespace
+
+KdTree KdTree::build(std::span<const SceneGeometry> geometries, const KdBuildOptions& options,
+                     bool watertight) {
+    const std::size_t count = geometries.size();
+    if (count == 0) {
+        validate(options);
+        return {};
+    }
+    KdTree tree;
+    if (count == 1) {
+        tree = build(geometries[0].mesh, options, watertight);
+    } else {
+        // Checked one by one first, so that an error names the geometry.
+        for (std::size_t g = 0; g < count; ++g) {
+            try {
+                detail::require_valid_mesh(geometries[g].mesh);
+            } catch (const Error& e) {
+                detail::rethrow_naming_geometry(e, g);
+            }
+        }
+        const ConcatenatedMesh mesh(geometries);
+        tree = build(mesh.view(), options, watertight);
+    }
+    tree.geometry_starts_.clear();
+    std::uint32_t first = 0;
+    for (const SceneGeometry& g : geometries) {
+        tree.geometry_starts_.push_back(first);
+        first += static_cast<std::uint32_t>(g.mesh.triangle_count());
+    }
+    const bool masked = std::any_of(geometries.begin(), geometries.end(),
+                                    [](const SceneGeometry& g) { return g.mask != 0xffffffffu; });
+    if (masked) {
+        tree.triangle_masks_.reserve(tree.triangles_.size());
+        for (const KdTriangle& t : tree.triangles_)
+            tree.triangle_masks_.push_back(geometries[tree.geometry_of(t.terms.prim)].mask);
+    }
+    return tree;
+}
+
+std::uint32_t KdTree::geometry_of(std::uint32_t prim) const {
+    const auto after = std::upper_bound(geometry_starts_.begin(), geometry_starts_.end(), prim);
+    return static_cast<std::uint32_t>(after - geometry_starts_.begin() - 1);
+}
+
+KdTree::Identity KdTree::identify(std::uint32_t triangle) const {
+    const KdTriangle& t = triangles_[triangle];
+    const std::uint32_t geom = geometry_starts_.size() == 1 ? 0 : geometry_of(t.terms.prim);
+    return {t.terms.prim - geometry_starts_[geom], geom, geometric_normal(t.terms, t.n_k)};
+}
+
 namespace detail {
+
+void rethrow_naming_geometry(const Error& error, std::size_t geometry) {
+    // what() is "kdpack: " and the message.
+    constexpr std::size_t kPrefix = sizeof("kdpack: ") - 1;
+    throw Error(error.code(), "geometry " + std::to_string(geometry) + ": " +
+                                  std::string(error.what()).substr(kPrefix));
+}
 
 // The pieces of the build that saved trees check a loaded tree against (kd_build_tree.hpp).
 void validate_build_options(const KdBuildOptions& options) {

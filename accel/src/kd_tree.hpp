@@ -20,6 +20,7 @@
 #include "kdpack/mesh.hpp"
 #include "kdpack/query.hpp"
 #include "kdpack/ray.hpp"
+#include "kdpack/scene.hpp"
 #include "kdpack/triangle_accel.hpp"
 #include "kdpack/triangle_watertight.hpp"
 
@@ -41,11 +42,13 @@ namespace kdpack {
 inline constexpr float kSplitBand = 4.0f * std::numeric_limits<float>::epsilon();
 
 /// A triangle as the tree stores it: Wald's precomputed terms (triangle_accel.hpp) once,
-/// however many leaves reference it. 48 bytes, 16-byte aligned, so that the nine terms a test
-/// broadcasts lie in one or two cache lines.
+/// however many leaves reference it, and the normal's component on the projection axis,
+/// which turns the terms back into the geometric normal of a hit (geometric_normal). 48
+/// bytes, 16-byte aligned, so that the nine terms a test broadcasts lie in one or two cache
+/// lines. terms.prim is the triangle's index in the concatenation of the geometries' meshes.
 struct alignas(16) KdTriangle {
     PrecomputedTriangle terms;
-    std::uint32_t reserved = 0;
+    float n_k = 0.0f; ///< normal_k of the triangle's vertices
 };
 static_assert(sizeof(KdTriangle) == 48 && alignof(KdTriangle) == 16);
 
@@ -69,8 +72,16 @@ class KdTree {
     /// projection test.
     static KdTree build(const MeshView& mesh, const KdBuildOptions& options = {},
                         bool watertight = false);
+    /// Builds one tree over the triangles of every geometry, in order (geometry g's triangles
+    /// follow those of geometries 0..g-1): build() on the concatenated mesh, which is copied
+    /// for the duration of the build when there are several. Errors as build(), the mesh
+    /// errors naming the geometry when there are several; an empty list is an empty tree of
+    /// no geometry. A geometry whose mask is not all ones makes the tree masked().
+    static KdTree build(std::span<const SceneGeometry> geometries,
+                        const KdBuildOptions& options = {}, bool watertight = false);
 
-    /// Closest hit within [ray.tmin, ray.tmax]. On a hit sets `hit` and ray.tmax = hit.t and
+    /// Closest hit within [ray.tmin, ray.tmax]. On a hit sets `hit` (prim and geom the caller's
+    /// ids, Ng the triangle's normal: identify()) and ray.tmax = hit.t and
     /// returns true; on a miss leaves both unchanged. Rays with a NaN/Inf origin or
     /// direction, a zero direction or a NaN/empty window miss.
     bool intersect(Ray& ray, Hit& hit) const;
@@ -102,6 +113,24 @@ class KdTree {
     std::span<const std::uint32_t> references() const { return references_; }
     /// Whether queries use the watertight test (built with watertight = true).
     bool watertight() const { return watertight_; }
+    /// Number of geometries the tree was built from (1 for build(mesh) and a loaded tree).
+    std::size_t geometry_count() const { return geometry_starts_.size(); }
+    /// Whether some geometry has a mask other than all ones: then the traversals skip, for a
+    /// ray of mask m, every triangle t with (m & triangle_masks()[t]) == 0.
+    bool masked() const { return !triangle_masks_.empty(); }
+    /// The mask of each triangle's geometry, index for index those of triangles(); empty
+    /// unless masked().
+    std::span<const std::uint32_t> triangle_masks() const { return triangle_masks_; }
+
+    /// What a hit on triangles()[triangle] reports to the caller.
+    struct Identity {
+        std::uint32_t prim; ///< the triangle's index in its geometry's mesh
+        std::uint32_t geom; ///< its geometry's index
+        Vec3 Ng;            ///< Embree's unnormalised (v1 - v0) x (v2 - v0) (geometric_normal)
+    };
+    /// The ids and normal of triangles()[triangle]: the traversals carry the tree's triangle
+    /// index through the leaves and map it once per final hit.
+    Identity identify(std::uint32_t triangle) const;
     /// The watertight mode's triangles by their vertices and plane, index for index those of
     /// triangles(); empty unless watertight().
     std::span<const WatertightTriangle> watertight_triangles() const {
@@ -112,18 +141,27 @@ class KdTree {
     /// Saved trees (kd_tree_io.hpp) write and restore every member.
     friend struct detail::KdTreeIo;
 
-    template <bool AnyHit, bool Count, bool Watertight>
+    /// The single-ray traversal; a hit's prim is the index into triangles_ (identify()).
+    template <bool AnyHit, bool Count, bool Watertight, bool Masked>
     bool traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const;
+    /// The geometry whose triangles include concatenated triangle `prim`.
+    std::uint32_t geometry_of(std::uint32_t prim) const;
     template <bool AnyHit, bool Count>
     bool traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const {
-        return watertight_ ? traverse<AnyHit, Count, true>(ray, hit, stats)
-                           : traverse<AnyHit, Count, false>(ray, hit, stats);
+        if (watertight_)
+            return masked() ? traverse<AnyHit, Count, true, true>(ray, hit, stats)
+                            : traverse<AnyHit, Count, true, false>(ray, hit, stats);
+        return masked() ? traverse<AnyHit, Count, false, true>(ray, hit, stats)
+                        : traverse<AnyHit, Count, false, false>(ray, hit, stats);
     }
 
     AlignedVector<KdNode> nodes_;
     AlignedVector<KdTriangle> triangles_;
     AlignedVector<std::uint32_t> references_;
     AlignedVector<WatertightTriangle> watertight_triangles_;
+    /// The first triangle (index into the concatenated meshes) of each geometry.
+    AlignedVector<std::uint32_t> geometry_starts_;
+    AlignedVector<std::uint32_t> triangle_masks_;
     bool watertight_ = false;
     Box3 bounds_;
     Box3 clip_bounds_;

@@ -206,10 +206,11 @@ void check_tree(const KdTree& tree, const KdBuildReport& report, const MeshDiges
     const std::uint64_t mesh_triangles = mesh.indices / 3;
     for (std::size_t i = 0; i < triangles.size(); ++i) {
         const KdTriangle& t = triangles[i];
-        if (t.terms.k > 2 || t.terms.prim >= mesh_triangles || t.reserved != 0)
+        // n_k is a triangle's non-zero normal component (infinite for a huge one), never NaN.
+        if (t.terms.k > 2 || t.terms.prim >= mesh_triangles || !(t.n_k < 0.0f || t.n_k > 0.0f))
             fail(name, "triangle " + str(i) + " has projection axis " + str(t.terms.k) +
                            ", primitive " + str(t.terms.prim) + " of " + str(mesh_triangles) +
-                           ", spare word " + str(t.reserved));
+                           ", normal component " + std::to_string(t.n_k));
         if (tree.watertight() && watertight[i].prim != t.terms.prim)
             fail(name,
                  "watertight triangle " + str(i) + " is not the primitive of triangle " + str(i));
@@ -503,6 +504,7 @@ SavedTree KdTreeIo::read(ByteSource& in, const std::string& name) {
         !zero_bytes(h, saved::kReportEnd, saved::kHeaderSize))
         fail(name, "its reserved header bytes are not zero");
     tree.watertight_ = (flags & saved::kWatertightFlag) != 0;
+    tree.geometry_starts_.push_back(0); // a saved tree is one geometry
     if (tree.watertight_ ? counts.watertight != counts.triangles : counts.watertight != 0)
         fail(name, "its watertight triangles do not match its triangles");
     saved.mesh = {get<std::uint64_t>(h, saved::kMeshHashAt),

@@ -56,7 +56,8 @@ struct SavedTree {
 /// write and read it; the byte-order mark tells a file of the other order apart.
 namespace saved {
 inline constexpr char kMagic[8] = {'K', 'D', 'P', 'K', 'T', 'R', 'E', 'E'};
-inline constexpr std::uint32_t kVersion = 1;
+/// 2: KdTriangle's last word is n_k (it was a zero spare word in 1).
+inline constexpr std::uint32_t kVersion = 2;
 inline constexpr std::uint32_t kByteOrderMark = 0x01020304u;
 inline constexpr std::uint32_t kWatertightFlag = 1u;
 /// Every array starts at a multiple of this, zero bytes filling the gaps.

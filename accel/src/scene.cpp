@@ -3,6 +3,7 @@
 #include "kdpack/scene.hpp"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <string>
@@ -172,13 +173,27 @@ std::shared_ptr<detail::SceneState> detail::make_scene_state(KdTree tree, Isa is
     return state;
 }
 
-Scene::Scene(const MeshView& mesh, const SceneOptions& options) {
+Scene::Scene(const MeshView& mesh, const SceneOptions& options)
+    : Scene(std::span<const SceneGeometry>(std::array{SceneGeometry{mesh}}), options) {}
+
+Scene::Scene(std::span<const SceneGeometry> geometries, const SceneOptions& options) {
     const Isa isa = choose_isa(options);
-    if (options.strict) reject_untraceable(mesh);
+    if (options.strict) {
+        for (std::size_t g = 0; g < geometries.size(); ++g) {
+            try {
+                reject_untraceable(geometries[g].mesh);
+            } catch (const Error& e) {
+                if (geometries.size() == 1) throw;
+                detail::rethrow_naming_geometry(e, g);
+            }
+        }
+    }
     auto state =
-        detail::make_scene_state(KdTree::build(mesh, options.build, options.watertight), isa);
+        detail::make_scene_state(KdTree::build(geometries, options.build, options.watertight), isa);
     state->build_options = options.build;
-    state->mesh = detail::digest_mesh(mesh);
+    // Saved trees hold one mesh without a mask (Scene::save).
+    if (geometries.size() == 1 && !state->tree.masked())
+        state->mesh = detail::digest_mesh(geometries[0].mesh);
     state_ = std::move(state);
 }
 
@@ -202,10 +217,17 @@ Scene Scene::load(const std::filesystem::path& path, const MeshView& mesh,
 }
 
 void Scene::save(const std::filesystem::path& path) const {
+    const std::size_t geometries = state_->tree.geometry_count();
+    if (geometries > 1 || state_->tree.masked())
+        throw Error(ErrorCode::invalid_argument,
+                    "Scene::save: a saved tree holds one geometry with the default mask, this "
+                    "scene has " +
+                        (geometries > 1 ? std::to_string(geometries) + " geometries"
+                                        : std::string("a geometry mask")));
     if (!state_->mesh)
         throw Error(ErrorCode::invalid_argument,
-                    "Scene::save: the empty Scene() was built from no mesh (build "
-                    "Scene(MeshView{}) to save an empty scene)");
+                    "Scene::save: the empty Scene() (or a scene of no geometry) was built from no "
+                    "mesh (build Scene(MeshView{}) to save an empty scene)");
     detail::save_kd_tree(state_->tree, state_->build_options, *state_->mesh, path);
 }
 

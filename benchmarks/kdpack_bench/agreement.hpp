@@ -14,16 +14,26 @@
 namespace kdpack::bench {
 
 /// Per-ray answers of one engine/mode on one ray buffer. Closest-hit queries store the hit
-/// distance and primitive (kInvalidPrim and +inf for a miss); any-hit queries store
-/// kOccluded in `prim` for an occluded ray and leave `t` at +inf.
+/// distance, primitive, geometry and geometric normal (kInvalidPrim and +inf for a miss);
+/// any-hit queries store kOccluded in `prim` for an occluded ray and leave `t` at +inf.
 struct TraceResults {
     static constexpr std::uint32_t kOccluded = 0;
     std::vector<float> t;
     std::vector<std::uint32_t> prim;
+    std::vector<std::uint32_t> geom;
+    std::vector<Vec3> ng;
 
-    explicit TraceResults(std::size_t rays = 0) : t(rays, kInfinity), prim(rays, kInvalidPrim) {}
+    explicit TraceResults(std::size_t rays = 0)
+        : t(rays, kInfinity), prim(rays, kInvalidPrim), geom(rays, kInvalidPrim), ng(rays) {}
     std::size_t size() const { return prim.size(); }
     bool hit(std::size_t i) const { return prim[i] != kInvalidPrim; }
+    /// Records ray i's closest hit, `hit` if `found`, else a miss.
+    void set_closest(std::size_t i, bool found, const Hit& hit) {
+        t[i] = found ? hit.t : kInfinity;
+        prim[i] = found ? hit.prim : kInvalidPrim;
+        geom[i] = found ? hit.geom : kInvalidPrim;
+        ng[i] = found ? hit.Ng : Vec3{};
+    }
     /// The closest-hit answers (t, prim) of full hits (a miss is Hit{}).
     static TraceResults from_hits(std::span<const Hit> hits);
 };
@@ -39,13 +49,18 @@ struct Tolerance {
 /// The counts printed for every workload and written to the JSON report.
 struct Agreement {
     std::size_t rays = 0;
-    std::size_t hit_mismatch = 0;      ///< one hit (occluded), the other missed (not occluded)
-    std::size_t prim_mismatch = 0;     ///< both hit, different primitive, distance beyond tolerance
-    std::size_t prim_ties = 0;         ///< both hit, different primitive, distance within tolerance
-    double max_rel_t_err = 0.0;        ///< over rays where both hit and are not a prim_mismatch
+    std::size_t hit_mismatch = 0;  ///< one hit (occluded), the other missed (not occluded)
+    std::size_t prim_mismatch = 0; ///< both hit, different primitive, distance beyond tolerance
+    std::size_t prim_ties = 0;     ///< both hit, different primitive, distance within tolerance
+    std::size_t geom_mismatch = 0; ///< both hit the same primitive, different geometry id
+    double max_rel_t_err = 0.0;    ///< over rays where both hit and are not a prim_mismatch
+    /// Largest |Ng_a / |Ng_a| - Ng_b / |Ng_b|| (the distance of the unit normals, about their
+    /// angle in radians) over rays where both hit the same primitive; infinite for a zero or
+    /// non-finite normal.
+    double max_ng_err = 0.0;
     std::vector<std::size_t> examples; ///< indices of the first few mismatching rays
 
-    /// (hit_mismatch + prim_mismatch) / rays, 0 for no rays.
+    /// (hit_mismatch + prim_mismatch + geom_mismatch) / rays, 0 for no rays.
     double mismatch_fraction() const;
     /// Whether the mismatch fraction is at most `limit` (the project's limit is 0.01 %).
     bool passes(double limit = 1e-4) const { return mismatch_fraction() <= limit; }

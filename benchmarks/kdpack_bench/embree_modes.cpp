@@ -91,10 +91,8 @@ TraceMode stream_mode(const tools::EmbreeScene& scene, bool closest_hit, bool co
                     const std::size_t n = e - b;
                     std::span<Hit> hits = std::span(scratch<Hit>(n)).first(n);
                     scene.intersect1M(rays.subspan(b, n), hits, coherence);
-                    for (std::size_t i = 0; i < n; ++i) {
-                        out.t[b + i] = hits[i].t;
-                        out.prim[b + i] = hits[i].prim;
-                    }
+                    for (std::size_t i = 0; i < n; ++i)
+                        out.set_closest(b + i, hits[i].valid(), hits[i]);
                 }};
     }
     return {"embree", "rtcOccluded1M" + tag + suffix,

@@ -56,10 +56,8 @@ TraceMode stream_mode(const Scene& scene, bool closest_hit) {
                 const std::size_t n = e - b;
                 std::span<Hit> hits = std::span(scratch<Hit>(n)).first(n);
                 scene.intersect(rays.subspan(b, n), hits);
-                for (std::size_t i = 0; i < n; ++i) {
-                    out.t[b + i] = hits[i].t;
-                    out.prim[b + i] = hits[i].prim;
-                }
+                for (std::size_t i = 0; i < n; ++i)
+                    out.set_closest(b + i, hits[i].valid(), hits[i]);
             }};
     }
     return {"kdpack", "stream",
@@ -96,9 +94,8 @@ TraceMode group_mode(const Scene& scene, bool closest_hit) {
                     const RayPacket<W>& r = ray_packets[i / W];
                     const int lane = static_cast<int>(i % W);
                     if (closest_hit) {
-                        const std::uint32_t prim = hit_packets[i / W].prim_id[lane];
-                        out.t[b + i] = prim != kInvalidPrim ? r.tfar[lane] : kInfinity;
-                        out.prim[b + i] = prim;
+                        const HitPacket<W>& h = hit_packets[i / W];
+                        out.set_closest(b + i, h.prim_id[lane] != kInvalidPrim, hit_at(r, h, lane));
                     } else {
                         out.prim[b + i] =
                             r.tfar[lane] == -kInfinity ? TraceResults::kOccluded : kInvalidPrim;

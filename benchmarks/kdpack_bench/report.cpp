@@ -53,7 +53,9 @@ void write_agreement(JsonWriter& json, const Agreement& a) {
     json.member("hit_mismatch", static_cast<std::uint64_t>(a.hit_mismatch));
     json.member("prim_mismatch", static_cast<std::uint64_t>(a.prim_mismatch));
     json.member("prim_ties", static_cast<std::uint64_t>(a.prim_ties));
+    json.member("geom_mismatch", static_cast<std::uint64_t>(a.geom_mismatch));
     json.member("max_rel_t_err", a.max_rel_t_err);
+    json.member("max_ng_err", a.max_ng_err);
     json.member("mismatch_fraction", a.mismatch_fraction());
     json.key("examples");
     json.begin_array();
@@ -87,13 +89,15 @@ void print_tables(std::ostream& out, const RunReport& r) {
 
     print(out, "Agreement with Embree (t tolerance %.0e relative + %.3g absolute; limit %.3g %%)\n",
           r.tolerance_relative, r.tolerance_absolute, 100.0 * r.mismatch_limit);
-    print(out, "%-8s %-32s %10s %12s %13s %9s %13s  %s\n", "workload", "mode", "rays",
-          "hit_mismatch", "prim_mismatch", "prim_ties", "max_rel_t_err", "status");
+    print(out, "%-8s %-32s %10s %12s %13s %9s %13s %13s %10s  %s\n", "workload", "mode", "rays",
+          "hit_mismatch", "prim_mismatch", "prim_ties", "geom_mismatch", "max_rel_t_err",
+          "max_ng_err", "status");
     for (const WorkloadAgreement& w : r.agreement) {
         for (const auto& [mode, a] : w.by_mode)
-            print(out, "%-8s %-32s %10zu %12zu %13zu %9zu %13.3g  %s\n", w.workload.c_str(),
-                  mode.c_str(), a.rays, a.hit_mismatch, a.prim_mismatch, a.prim_ties,
-                  a.max_rel_t_err, a.passes(r.mismatch_limit) ? "ok" : "FAILED");
+            print(out, "%-8s %-32s %10zu %12zu %13zu %9zu %13zu %13.3g %10.3g  %s\n",
+                  w.workload.c_str(), mode.c_str(), a.rays, a.hit_mismatch, a.prim_mismatch,
+                  a.prim_ties, a.geom_mismatch, a.max_rel_t_err, a.max_ng_err,
+                  a.passes(r.mismatch_limit) ? "ok" : "FAILED");
     }
     out << '\n';
 

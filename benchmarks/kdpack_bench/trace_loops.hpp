@@ -58,8 +58,7 @@ void trace_single_closest(std::span<const Ray> rays, TraceResults& out, std::siz
         Ray ray = rays[i];
         Hit hit;
         const bool found = query(ray, hit);
-        out.t[i] = found ? hit.t : kInfinity;
-        out.prim[i] = found ? hit.prim : kInvalidPrim;
+        out.set_closest(i, found, hit);
     }
 }
 
@@ -79,11 +78,9 @@ void trace_packets_closest(std::span<const Ray> rays, TraceResults& out, std::si
     for (std::size_t b = begin; b < end; b += W) {
         const int n = load_packet<W>(rays.first(end), b, slot);
         query(slot);
-        for (int i = 0; i < n; ++i) {
-            const bool found = slot.hits.prim_id[i] != kInvalidPrim;
-            out.t[b + i] = found ? slot.rays.tfar[i] : kInfinity;
-            out.prim[b + i] = slot.hits.prim_id[i];
-        }
+        for (int i = 0; i < n; ++i)
+            out.set_closest(b + i, slot.hits.prim_id[i] != kInvalidPrim,
+                            hit_at(slot.rays, slot.hits, i));
     }
 }
 

@@ -130,6 +130,11 @@ std::optional<PrecomputedTriangle> precompute_triangle(Point3 a, Point3 b, Point
     return p.tri;
 }
 
+float normal_k(Point3 a, Point3 b, Point3 c) {
+    const Frame f = frame_of(a, b, c);
+    return f.defect == TriangleDefect::none ? static_cast<float>(f.det) : 0.0f;
+}
+
 std::optional<TrianglePlane> triangle_plane(Point3 a, Point3 b, Point3 c) {
     const Frame f = frame_of(a, b, c);
     if (f.defect != TriangleDefect::none) return std::nullopt;

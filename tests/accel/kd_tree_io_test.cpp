@@ -478,7 +478,8 @@ TEST_F(SavedTree, ForeignFilesVersionsAndByteOrdersAreInvalid) {
     put<std::uint32_t>(version, s::kVersionAt, s::kVersion + 1);
     reseal(version);
     EXPECT_EQ(read_error(version, &message), ErrorCode::invalid_file);
-    EXPECT_NE(message.find("format version 2"), std::string::npos) << message;
+    EXPECT_NE(message.find("format version " + std::to_string(s::kVersion + 1)), std::string::npos)
+        << message;
 
     Bytes order = bytes;
     put<std::uint32_t>(order, s::kByteOrderAt, 0x04030201u);
@@ -583,6 +584,12 @@ TEST_F(SavedTree, InconsistentContentWithARightChecksumIsInvalid) {
     p = good;
     p.triangles[0].terms.k = 3;
     expect_invalid(p, "projection axis 3", "projection axis 3");
+    p = good;
+    p.triangles[2].n_k = 0.0f;
+    expect_invalid(p, "zero normal component", "normal component");
+    p = good;
+    p.triangles[2].n_k = std::numeric_limits<float>::quiet_NaN();
+    expect_invalid(p, "NaN normal component", "normal component");
     p = good;
     p.triangles[1].terms.prim = static_cast<std::uint32_t>(mesh.triangle_count());
     p.watertight[1].prim = p.triangles[1].terms.prim;

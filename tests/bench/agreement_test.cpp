@@ -13,8 +13,11 @@ std::vector<Ray> unit_rays(std::size_t n) {
     return std::vector<Ray>(n, Ray::half_line({0, 0, 0}, {0, 0, 1}));
 }
 
+/// Hits of geometry 0 with the normal +z.
 TraceResults hits(std::vector<float> t, std::vector<std::uint32_t> prim) {
     TraceResults r(t.size());
+    for (std::size_t i = 0; i < t.size(); ++i)
+        r.set_closest(i, prim[i] != kInvalidPrim, Hit{t[i], 0.0f, 0.0f, prim[i], 0, {0, 0, 1}});
     r.t = std::move(t);
     r.prim = std::move(prim);
     return r;
@@ -29,7 +32,35 @@ TEST(Agreement, IdenticalAnswersAgreeExactly) {
     EXPECT_EQ(g.prim_mismatch, 0u);
     EXPECT_EQ(g.prim_ties, 0u);
     EXPECT_EQ(g.max_rel_t_err, 0.0);
+    EXPECT_EQ(g.geom_mismatch, 0u);
+    EXPECT_EQ(g.max_ng_err, 0.0);
     EXPECT_TRUE(g.passes());
+}
+
+TEST(Agreement, SamePrimOfAnotherGeometryIsAGeomMismatch) {
+    const auto rays = unit_rays(2);
+    const TraceResults a = hits({1.0f, 2.0f}, {4, 5});
+    TraceResults b = a;
+    b.geom[1] = 3;
+    const Agreement g = compare(rays, a, b, true, {});
+    EXPECT_EQ(g.geom_mismatch, 1u);
+    EXPECT_EQ(g.prim_mismatch, 0u);
+    EXPECT_EQ(g.mismatch_fraction(), 0.5);
+    EXPECT_FALSE(g.passes());
+}
+
+TEST(Agreement, NormalErrorIsTheDistanceOfTheUnitNormals) {
+    const auto rays = unit_rays(3);
+    const TraceResults a = hits({1.0f, 2.0f, 3.0f}, {4, 5, 6});
+    TraceResults b = a;
+    b.ng[0] = {0, 0, 7};         // the same direction, another length
+    b.ng[1] = {0, 0.001f, 2.0f}; // about 5e-4 radians off
+    TraceResults zero = a;
+    zero.ng[2] = {};
+    const Agreement g = compare(rays, a, b, true, {});
+    EXPECT_NEAR(g.max_ng_err, 5e-4, 1e-6);
+    EXPECT_TRUE(g.passes()); // reported, not a failure
+    EXPECT_EQ(compare(rays, a, zero, true, {}).max_ng_err, INFINITY);
 }
 
 TEST(Agreement, HitAgainstMissIsAHitMismatchInBothDirections) {

@@ -253,11 +253,13 @@ void check_isa(Isa isa) {
                 const Ray ray = ray_at(rays, i);
                 Hit hit = hit_at(rays, hits, i);
                 if (reference_closest(scene.tris, ray, hit)) {
+                    hit.geom = 0; // the bare kernels' geom_id (they know no geometries)
                     set_hit(want_rays, want_hits, i, hit);
                     want_updated |= 1u << i;
                 }
                 Hit block_hit = hit_at(rays, hits, i);
                 if (reference_closest(block_order, ray, block_hit)) {
+                    block_hit.geom = 0;
                     set_hit(want_block_rays, want_block_hits, i, block_hit);
                     want_block_updated |= 1u << i;
                 }

@@ -62,6 +62,10 @@ void expect_probe_hit(const Hit& hit, const Probe& p, const std::string& context
     EXPECT_NEAR(hit.t, 5.0f, 1e-5f) << context;
     EXPECT_NEAR(hit.u, p.u, 1e-5f) << context;
     EXPECT_NEAR(hit.v, p.v, 1e-5f) << context;
+    // Both triangles of the square wind counter-clockwise seen from +z: Embree's
+    // Ng = (v1 - v0) x (v2 - v0) = (0, 0, 1), twice their area.
+    EXPECT_EQ(hit.geom, 0u) << context;
+    EXPECT_EQ(hit.Ng, (Vec3{0, 0, 1})) << context;
 }
 
 class EmbreeAdapter : public ::testing::Test {

@@ -1,6 +1,7 @@
-// kdpack::Scene: the public facade a renderer uses. Build once from an indexed triangle mesh,
-// then query it from any number of threads with single rays, 4/8/16-wide ray packets in
-// Embree's memory layout (kdpack/packet.hpp), or streams of arbitrary rays.
+// kdpack::Scene: the public facade a renderer uses. Build once from one or several indexed
+// triangle meshes (geometries, each with an Embree-style mask), then query it from any number of
+// threads with single rays, 4/8/16-wide ray packets in Embree's memory layout (kdpack/packet.hpp),
+// or streams of arbitrary rays.
 //
 // Single rays use the kd-tree's scalar traversal. Packets use Wald's packet kd-tree traversal
 // (I. Wald, "Realtime Ray Tracing and Interactive Global Illumination", PhD thesis, 2004,
@@ -26,6 +27,16 @@
 #include "kdpack/ray.hpp"
 
 namespace kdpack {
+
+/// One triangle mesh of a Scene, Embree's triangle geometry: a hit on it reports its index in
+/// the Scene's geometry list as geom_id and the triangle's index in `mesh` as prim_id.
+struct SceneGeometry {
+    MeshView mesh;
+    /// Embree's geometry mask: a ray skips this geometry when (ray mask & mask) == 0. While
+    /// every geometry of a Scene keeps the default, ray masks are not read at all (docs/api.md,
+    /// "Geometries").
+    std::uint32_t mask = 0xffffffffu;
+};
 
 /// How to build a Scene.
 struct SceneOptions {
@@ -71,6 +82,12 @@ class Scene {
     /// options out of range; unsupported_isa for a forced ISA this machine cannot run or a
     /// bad KDPACK_ISA.
     explicit Scene(const MeshView& mesh, const SceneOptions& options = {});
+    /// Builds the scene of several meshes, geometry g of `geometries` getting geom_id g (hits
+    /// report it and the triangle's index within geometries[g].mesh). One kd-tree is built
+    /// over all their triangles (the meshes are copied into one for the duration of the
+    /// build). An empty list is the empty scene of no geometry, and an empty mesh a geometry
+    /// that is never hit. Throws as Scene(mesh), each mesh error naming its geometry.
+    explicit Scene(std::span<const SceneGeometry> geometries, const SceneOptions& options = {});
     /// Scene(MeshView{positions, indices}, options).
     Scene(std::span<const float> positions, std::span<const std::uint32_t> indices,
           const SceneOptions& options = {})
@@ -99,17 +116,18 @@ class Scene {
     Scene& operator=(Scene&& other) noexcept;
     ~Scene();
 
-    /// Closest hit within [ray.tmin, ray.tmax]: on a hit sets `hit` and ray.tmax = hit.t and
-    /// returns true; on a miss leaves both unchanged and returns false.
+    /// Closest hit within [ray.tmin, ray.tmax]: on a hit sets `hit` (t, u, v, prim, geom, Ng)
+    /// and ray.tmax = hit.t and returns true; on a miss leaves both unchanged and returns false.
+    /// Geometries the ray's mask excludes are skipped (SceneGeometry::mask).
     bool intersect(Ray& ray, Hit& hit, const QueryContext& context = {}) const;
-    /// Whether any triangle is hit within [ray.tmin, ray.tmax].
+    /// Whether any triangle is hit within [ray.tmin, ray.tmax] (masks as intersect()).
     bool occluded(const Ray& ray, const QueryContext& context = {}) const;
 
     // The packet queries are compiled (explicitly instantiated) for W = 4, 8, 16.
 
     /// Closest hits of a W-wide packet (W = 4, 8, 16), Embree's rtcIntersectW: lane i is
     /// traced iff valid[i] != 0 (Embree passes -1). A hit writes its t into rays.tfar and
-    /// u, v, prim_id, geom_id = 0, inst_id = kInvalidPrim into `hits`; a miss and an inactive
+    /// Ng, u, v, prim_id, geom_id, inst_id = kInvalidPrim into `hits`; a miss and an inactive
     /// lane leave both untouched. A lane whose prim_id is already valid only takes hits
     /// strictly before its tfar (kdpack/packet.hpp); initialise prim_id with clear_hits().
     /// Packets may lie at any address (docs/api.md, "Packets").
@@ -143,11 +161,11 @@ class Scene {
     void occluded(std::span<RayPacket<W>> rays, std::span<const int> valid,
                   const QueryContext& context = {}) const;
 
-    /// Closest hit of every ray: hits[i] = the hit of rays[i] (t, u, v, prim), or Hit{}
-    /// (prim = kInvalidPrim, t = +inf) on a miss. Rays are sorted by direction octant and
-    /// origin into packets of the ISA's width (and groups of them, as the coherence says);
-    /// the order of `rays` does not matter for the results. Throws kdpack::Error
-    /// (invalid_argument) if the sizes differ.
+    /// Closest hit of every ray: hits[i] = the hit of rays[i] (t, u, v, prim, geom, Ng), or
+    /// Hit{} (prim = geom = kInvalidPrim, t = +inf) on a miss. Rays are sorted by direction octant
+    /// and origin into packets of the ISA's width (and groups of them, as the coherence says); the
+    /// order of `rays` does not matter for the results. Throws kdpack::Error (invalid_argument) if
+    /// the sizes differ.
     void intersect(std::span<const Ray> rays, std::span<Hit> hits,
                    const QueryContext& context = {}) const;
     /// occluded[i] = 1 if rays[i] is occluded, else 0. Throws kdpack::Error
@@ -171,7 +189,8 @@ class Scene {
     /// and a checksum (docs/data_layout.md, "Saved trees"). The same mesh and options give the
     /// same bytes on every machine, ISA and thread count. Throws kdpack::Error: io when the
     /// file cannot be written (nothing is left at `path` then); invalid_argument for the empty
-    /// Scene() or a moved-from scene, which were built from no mesh.
+    /// Scene() or a moved-from scene, which were built from no mesh, and for a scene of no or
+    /// several geometries or a geometry mask (a saved tree holds one unmasked mesh).
     void save(const std::filesystem::path& path) const;
 
   private:

@@ -34,7 +34,11 @@
 // Leaves run the projection test (intersect_triangle) on the referenced KdTree::triangles()
 // or, in the watertight mode, the watertight test (intersect_watertight_triangle) on
 // KdTree::watertight_triangles(): the Triangle type parameter, chosen once per register
-// packet (traverse_kd_tree).
+// packet (traverse_kd_tree). A closest hit carries the tree's triangle index as its prim; the
+// caller's prim_id, geom_id and Ng are written once per hit lane at the end (complete_hits).
+// In a masked tree (KdTree::masked, the Masked parameter, chosen with the triangle type) a
+// triangle is tested only on the lanes whose ray mask shares a bit with its geometry's mask;
+// an unmasked tree's loop has no mask test at all.
 //
 // Include only from a translation unit compiled with the arch's flags (the per-ISA TUs generated
 // from traversal_isa.cpp.in).
@@ -124,15 +128,17 @@ template <class Arch>
 /// when any lane of any of the packets needs it, and each lane keeps its own range, stack
 /// entries and termination, exactly as if its packet were traced alone (so G = 1 is the
 /// plain packet traversal; a larger G shares the node loads, branches and stack walk of one
-/// step among G·width rays). Precondition: all active lanes have direction sign bits equal
+/// step among G·width rays). Masked: triangle t is tested only on the lanes whose ray mask
+/// shares a bit with masks[t]. Precondition: all active lanes have direction sign bits equal
 /// to bits 0, 1, 2 of `octant` (x, y, z). Closest hit (AnyHit = false): hits[g] are updated
 /// where a closer hit is found and found[g] gets those lanes. AnyHit: found[g] gets the
 /// occluded lanes (hits[g].t bounds the distance: pass HitPacket::none()). `scale` is
 /// KdTree::coordinate_scale(). Count = true adds the work to `counters` (a step of the G
 /// packets counts once, its active lanes over all of them).
-template <bool AnyHit, bool Count, int G, class Arch, class Triangle>
+template <bool AnyHit, bool Count, int G, bool Masked, class Arch, class Triangle>
 void traverse_kd_packets(std::span<const KdNode> nodes, std::span<const Triangle> triangles,
-                         std::span<const std::uint32_t> references, const Box3& bounds, float scale,
+                         std::span<const std::uint32_t> references,
+                         std::span<const std::uint32_t> masks, const Box3& bounds, float scale,
                          const RayPacket<Arch>* rays, std::uint32_t octant, HitPacket<Arch>* hits,
                          Mask<Arch>* found, TraversalStats& counters) {
     using F = Floats<Arch>;
@@ -255,20 +261,31 @@ void traverse_kd_packets(std::span<const KdNode> nodes, std::span<const Triangle
         count_visit(counters.leaves);
         const std::uint32_t end = node.first_reference() + node.reference_count();
         for (std::uint32_t r = node.first_reference(); r < end; ++r) {
-            const Triangle& triangle = triangles[references[r]];
+            const std::uint32_t index = references[r];
+            const Triangle& triangle = triangles[index];
             bool any_active = false;
             for (int g = 0; g < G; ++g) {
-                if (xsimd::none(active[g])) continue;
+                Mask<Arch> lanes = active[g];
+                if constexpr (Masked)
+                    lanes = lanes &
+                            xsimd::bool_cast((rays[g].mask & Ints<Arch>(static_cast<std::int32_t>(
+                                                                 masks[index]))) != Ints<Arch>(0));
+                if (xsimd::none(lanes)) {
+                    if constexpr (AnyHit && Masked)
+                        any_active = any_active || xsimd::any(active[g]);
+                    continue;
+                }
                 if constexpr (Count) {
                     ++counters.triangle_tests;
-                    counters.lane_triangle_tests += std::popcount(to_bitmask(active[g]));
+                    counters.lane_triangle_tests += std::popcount(to_bitmask(lanes));
                 }
                 Mask<Arch> hit;
                 if constexpr (kWatertight)
-                    hit = intersect_watertight_triangle<AnyHit>(sheared[g], active[g], triangle,
-                                                                hits[g]);
+                    hit = intersect_watertight_triangle<AnyHit>(sheared[g], lanes, triangle,
+                                                                hits[g], index);
                 else
-                    hit = intersect_triangle<AnyHit>(rays[g], active[g], triangle.terms, hits[g]);
+                    hit =
+                        intersect_triangle<AnyHit>(rays[g], lanes, triangle.terms, hits[g], index);
                 found[g] = found[g] | hit;
                 if constexpr (AnyHit) {
                     alive[g] = and_not(alive[g], hit);
@@ -324,17 +341,42 @@ void traverse_kd_packets(std::span<const KdNode> nodes, std::span<const Triangle
 
 /// traverse_kd_packets from the root over the triangles of the tree's mode: their vertices
 /// in the watertight mode, their precomputed terms otherwise.
+template <bool AnyHit, bool Count, int G, bool Masked, class Arch>
+void traverse_tree_triangles(const KdTree& tree, const RayPacket<Arch>* rays, std::uint32_t octant,
+                             HitPacket<Arch>* hits, Mask<Arch>* found, TraversalStats& counters) {
+    if (tree.watertight())
+        traverse_kd_packets<AnyHit, Count, G, Masked>(
+            tree.nodes(), tree.watertight_triangles(), tree.references(), tree.triangle_masks(),
+            tree.clip_bounds(), tree.coordinate_scale(), rays, octant, hits, found, counters);
+    else
+        traverse_kd_packets<AnyHit, Count, G, Masked>(
+            tree.nodes(), tree.triangles(), tree.references(), tree.triangle_masks(),
+            tree.clip_bounds(), tree.coordinate_scale(), rays, octant, hits, found, counters);
+}
+
+/// traverse_tree_triangles, masked iff the tree is (KdTree::masked).
 template <bool AnyHit, bool Count, int G, class Arch>
 void traverse_kd_tree(const KdTree& tree, const RayPacket<Arch>* rays, std::uint32_t octant,
                       HitPacket<Arch>* hits, Mask<Arch>* found, TraversalStats& counters) {
-    if (tree.watertight())
-        traverse_kd_packets<AnyHit, Count, G>(
-            tree.nodes(), tree.watertight_triangles(), tree.references(), tree.clip_bounds(),
-            tree.coordinate_scale(), rays, octant, hits, found, counters);
+    if (tree.masked())
+        traverse_tree_triangles<AnyHit, Count, G, true>(tree, rays, octant, hits, found, counters);
     else
-        traverse_kd_packets<AnyHit, Count, G>(tree.nodes(), tree.triangles(), tree.references(),
-                                              tree.clip_bounds(), tree.coordinate_scale(), rays,
-                                              octant, hits, found, counters);
+        traverse_tree_triangles<AnyHit, Count, G, false>(tree, rays, octant, hits, found, counters);
+}
+
+/// Turns the tree triangle index in prim_id of the hit lanes `lanes` of a memory packet into
+/// the caller's prim_id, geom_id and Ng (KdTree::identify): once per final hit, off the loop.
+template <int W>
+void complete_hits(const KdTree& tree, kdpack::HitPacket<W>& hits, std::uint32_t lanes) {
+    for (; lanes != 0; lanes &= lanes - 1) {
+        const int i = std::countr_zero(lanes);
+        const KdTree::Identity id = tree.identify(hits.prim_id[i]);
+        hits.prim_id[i] = id.prim;
+        hits.geom_id[i] = id.geom;
+        hits.Ng_x[i] = id.Ng.x;
+        hits.Ng_y[i] = id.Ng.y;
+        hits.Ng_z[i] = id.Ng.z;
+    }
 }
 
 /// Adds one traversal's counters to `stats` (a traversal that visited a node is a packet).
@@ -407,6 +449,7 @@ std::uint32_t trace_memory_packet(const KdTree& tree, kdpack::RayPacket<W>& rays
         if constexpr (!AnyHit) store_hits(h, found, rays, *hits, first);
         result |= to_bitmask(found) << first;
     }
+    if constexpr (!AnyHit) complete_hits(tree, *hits, result);
     return result;
 }
 
@@ -478,6 +521,9 @@ void trace_memory_group(const KdTree& tree, kdpack::RayPacket<W>* rays, kdpack::
         if constexpr (!AnyHit) store_hits(h[i], found[i], rays[m], hits[m], first);
         result[m] |= to_bitmask(found[i]) << first;
     }
+    if constexpr (!AnyHit)
+        for (int m = 0; m < count; ++m)
+            complete_hits(tree, hits[m], result[m]);
 }
 
 } // namespace kdpack::simd

@@ -59,7 +59,8 @@ RTCRayHit to_embree_hit(const Ray& r) {
 
 Hit hit_of(const RTCRayHit& rh) {
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return Hit{};
-    return {rh.ray.tfar, rh.hit.u, rh.hit.v, rh.hit.primID};
+    return {rh.ray.tfar,   rh.hit.u,      rh.hit.v,
+            rh.hit.primID, rh.hit.geomID, {rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z}};
 }
 
 // The Embree packet types and entry points for each width.
@@ -266,7 +267,13 @@ void EmbreeScene::intersect(RayPacket<W>& rays, HitPacket<W>& hits,
     Packet<W>::intersect(mask.lanes, scene_, &context, &rh);
     for (int i = 0; i < W; ++i) {
         if (valid[i] == 0 || rh.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) continue;
-        set_hit(rays, hits, i, Hit{rh.ray.tfar[i], rh.hit.u[i], rh.hit.v[i], rh.hit.primID[i]});
+        set_hit(rays, hits, i,
+                Hit{rh.ray.tfar[i],
+                    rh.hit.u[i],
+                    rh.hit.v[i],
+                    rh.hit.primID[i],
+                    rh.hit.geomID[i],
+                    {rh.hit.Ng_x[i], rh.hit.Ng_y[i], rh.hit.Ng_z[i]}});
     }
 }
 

@@ -25,6 +25,9 @@ struct Ray {
     Vec3 direction{0.0f, 1.0f, 0.0f};
     float tmin = 0.0f;
     float tmax = kInfinity;
+    /// Embree's ray mask: in a Scene where some geometry has a mask other than all ones, the
+    /// ray skips every geometry with (mask & geometry mask) == 0 (docs/api.md, "Geometries").
+    std::uint32_t mask = 0xffffffffu;
 
     /// The point at parameter t.
     constexpr Point3 at(float t) const { return origin + t * direction; }
@@ -44,12 +47,16 @@ struct Ray {
 };
 
 /// Closest-hit record: parameter t, barycentric coordinates u (beta) and v (gamma) of the hit
-/// point relative to the triangle's first vertex, and the primitive id.
+/// point relative to the triangle's first vertex, the primitive id and, from a Scene, the
+/// geometry id and Embree's unnormalised geometric normal Ng = (v1 - v0) x (v2 - v0) of the
+/// triangle as given (docs/api.md, "Geometries"). The triangle kernels fill t, u, v, prim.
 struct Hit {
     float t = kInfinity;
     float u = 0.0f;
     float v = 0.0f;
-    std::uint32_t prim = kInvalidPrim;
+    std::uint32_t prim = kInvalidPrim; ///< the triangle's index in its geometry's mesh
+    std::uint32_t geom = kInvalidPrim; ///< the geometry's index in the Scene (0 for one mesh)
+    Vec3 Ng{};                         ///< geometric normal, not normalised
 
     constexpr bool valid() const { return prim != kInvalidPrim; }
 };

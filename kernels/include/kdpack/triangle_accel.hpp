@@ -111,6 +111,24 @@ struct TrianglePlane {
 /// edge terms, so it accepts slivers too thin for them.
 std::optional<TrianglePlane> triangle_plane(Point3 a, Point3 b, Point3 c);
 
+/// Component k (the projection axis of its PrecomputedTriangle) of the normal
+/// (b - a) x (c - a) of triangle (a, b, c), computed in double and rounded to float once; 0
+/// for a triangle precompute_triangle rejects as zero_area or non_finite.
+float normal_k(Point3 a, Point3 b, Point3 c);
+
+/// Embree's unnormalised geometric normal (b - a) x (c - a) of a precomputed triangle, from
+/// its slopes and the normal's component on axis k (normal_k): n_k on axis k, n_u * n_k and
+/// n_v * n_k on axes k+1 and k+2 (mod 3). Each component lies within 3 float roundings of the
+/// exact cross product's (docs/numerics.md, "Geometric normal").
+inline Vec3 geometric_normal(const PrecomputedTriangle& tri, float n_k) {
+    const std::uint32_t ku = next_axis(tri.k), kv = next_axis(ku);
+    Vec3 n;
+    n[static_cast<int>(tri.k)] = n_k;
+    n[static_cast<int>(ku)] = tri.n_u * n_k;
+    n[static_cast<int>(kv)] = tri.n_v * n_k;
+    return n;
+}
+
 /// What precomputing a mesh did: triangles in, triangles kept, and the rejected ones by
 /// defect (input == kept + zero_area + non_finite + out_of_range).
 struct PrecomputeReport {

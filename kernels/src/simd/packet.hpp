@@ -15,13 +15,15 @@
 namespace kdpack::simd {
 
 /// W rays as SoA batches. inv_dir = 1 / dir in IEEE arithmetic (a zero component gives
-/// +-inf, as the scalar slab test expects); `active` marks the lanes that hold real rays.
+/// +-inf, as the scalar slab test expects); `active` marks the lanes that hold real rays;
+/// `mask` is the rays' Embree mask bits (read only by the masked scene traversal).
 template <class Arch>
 struct RayPacket {
     static constexpr int width = kWidthOf<Arch>;
     Floats<Arch> org[3], dir[3], inv_dir[3];
     Floats<Arch> tmin, tmax;
     Mask<Arch> active;
+    Ints<Arch> mask;
 };
 
 /// W closest hits: t (+inf: none yet), u = beta, v = gamma, prim (kInvalidPrim bit pattern
@@ -75,7 +77,8 @@ inline void store_lanes(std::uint32_t* row, int first, const Mask<Arch>& lanes,
 
 } // namespace detail
 
-/// Lanes [first, first + width) of a memory packet (first a multiple of the arch width). Bit `first + i` of `active_lanes` activates register lane i.
+/// Lanes [first, first + width) of a memory packet (first a multiple of the arch width). Bit `first
+/// + i` of `active_lanes` activates register lane i.
 template <class Arch, int W>
 inline RayPacket<Arch> load_rays(const kdpack::RayPacket<W>& rays, std::uint32_t active_lanes,
                                  int first = 0) {
@@ -92,6 +95,7 @@ inline RayPacket<Arch> load_rays(const kdpack::RayPacket<W>& rays, std::uint32_t
     r.tmin = detail::load_lanes<Arch>(rays.tnear, first);
     r.tmax = detail::load_lanes<Arch>(rays.tfar, first);
     r.active = from_bitmask<Arch>(active_lanes >> first);
+    r.mask = detail::load_lanes<Arch>(rays.mask, first);
     return r;
 }
 

@@ -20,6 +20,15 @@ bool test(const WatertightTriangle& tri, const Ray& ray, Hit& hit) {
     return intersect(tri, prepare_watertight(ray), hit);
 }
 
+/// Records a kernel's hit in lane i as the SIMD kernels do (store_hits): geom_id = 0, Ng
+/// untouched (the bare kernels know no geometries and compute no normal).
+template <int W>
+void set_kernel_hit(kdpack::RayPacket<W>& rays, kdpack::HitPacket<W>& hits, int i, Hit hit) {
+    hit.geom = 0;
+    hit.Ng = {hits.Ng_x[i], hits.Ng_y[i], hits.Ng_z[i]};
+    set_hit(rays, hits, i, hit);
+}
+
 template <int W, class Tri>
 std::uint32_t intersect_packet_triangles(kdpack::RayPacket<W>& rays, kdpack::HitPacket<W>& hits,
                                          std::uint32_t active, std::span<const Tri> tris) {
@@ -32,7 +41,7 @@ std::uint32_t intersect_packet_triangles(kdpack::RayPacket<W>& rays, kdpack::Hit
         for (const Tri& tri : tris)
             found |= test(tri, ray, hit);
         if (!found) continue;
-        set_hit(rays, hits, i, hit);
+        set_kernel_hit(rays, hits, i, hit);
         updated |= 1u << i;
     }
     return updated;
@@ -84,7 +93,7 @@ std::uint32_t intersect_packet_blocks(kdpack::RayPacket<W>& rays, kdpack::HitPac
         if (!lane_on(active, i)) continue;
         Hit hit = hit_at(rays, hits, i);
         if (!intersect_ray_blocks<Block>(ray_at(rays, i), hit, blocks)) continue;
-        set_hit(rays, hits, i, hit);
+        set_kernel_hit(rays, hits, i, hit);
         updated |= 1u << i;
     }
     return updated;

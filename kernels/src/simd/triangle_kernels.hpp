@@ -133,20 +133,29 @@ test_triangles(const ProjectedRays<Arch>& r, const TriangleTerms<Arch>& tri,
 }
 
 /// Packet x one triangle. Closest hit: updates `hits` in the lanes where the triangle is
-/// closer and returns them. AnyHit: returns the lanes the triangle occludes (hits.t still
-/// bounds the distance; pass HitPacket::none() for a plain occlusion query), hits untouched.
+/// closer, with prim = `id`, and returns them. AnyHit: returns the lanes the triangle occludes
+/// (hits.t still bounds the distance; pass HitPacket::none() for a plain occlusion query),
+/// hits untouched.
 template <bool AnyHit, class Arch>
 [[gnu::always_inline]] inline Mask<Arch>
 intersect_triangle(const RayPacket<Arch>& rays, const Mask<Arch>& lanes,
-                   const PrecomputedTriangle& tri, HitPacket<Arch>& hits) {
+                   const PrecomputedTriangle& tri, HitPacket<Arch>& hits, std::uint32_t id) {
     const TriangleCandidates<Arch> c =
         test_triangles(project(rays, tri.k), TriangleTerms<Arch>::broadcast(tri), rays.tmin,
                        rays.tmax, hits.t, lanes);
     if constexpr (!AnyHit) {
         if (xsimd::any(c.hit))
-            hits.update(c.hit, c.t, c.u, c.v, Ints<Arch>(static_cast<std::int32_t>(tri.prim)));
+            hits.update(c.hit, c.t, c.u, c.v, Ints<Arch>(static_cast<std::int32_t>(id)));
     }
     return c.hit;
+}
+
+/// intersect_triangle with the triangle's own primitive id.
+template <bool AnyHit, class Arch>
+[[gnu::always_inline]] inline Mask<Arch>
+intersect_triangle(const RayPacket<Arch>& rays, const Mask<Arch>& lanes,
+                   const PrecomputedTriangle& tri, HitPacket<Arch>& hits) {
+    return intersect_triangle<AnyHit>(rays, lanes, tri, hits, tri.prim);
 }
 
 /// Packet x block: the block's real lanes in order. Closest hit: returns the lanes whose hit

@@ -240,21 +240,30 @@ test_watertight(const ShearedTriangles<Arch>& s, const ProjectedRays<Arch>& r,
 }
 
 /// Packet x one triangle. Closest hit: updates `hits` in the lanes where the triangle is
-/// closer and returns them. AnyHit: returns the lanes it occludes (hits.t still bounds the
-/// distance), hits untouched. A triangle with a NaN/Inf vertex is a miss.
+/// closer, with prim = `id`, and returns them. AnyHit: returns the lanes it occludes (hits.t
+/// still bounds the distance), hits untouched. A triangle with a NaN/Inf vertex is a miss.
 template <bool AnyHit, class Arch>
 [[gnu::always_inline]] inline Mask<Arch>
 intersect_watertight_triangle(const WatertightPacket<Arch>& rays, const Mask<Arch>& lanes,
-                              const WatertightTriangle& tri, HitPacket<Arch>& hits) {
+                              const WatertightTriangle& tri, HitPacket<Arch>& hits,
+                              std::uint32_t id) {
     if (!is_finite(tri.a) || !is_finite(tri.b) || !is_finite(tri.c)) return no_lanes<Arch>();
     const TriangleCandidates<Arch> c = test_watertight(
         shear(rays, tri), project<Arch>(rays.org, rays.dir, tri.plane.k),
         WatertightPlanes<Arch>::broadcast(tri.plane), rays.tmin, rays.tmax, hits.t, lanes);
     if constexpr (!AnyHit) {
         if (xsimd::any(c.hit))
-            hits.update(c.hit, c.t, c.u, c.v, Ints<Arch>(static_cast<std::int32_t>(tri.prim)));
+            hits.update(c.hit, c.t, c.u, c.v, Ints<Arch>(static_cast<std::int32_t>(id)));
     }
     return c.hit;
+}
+
+/// intersect_watertight_triangle with the triangle's own primitive id.
+template <bool AnyHit, class Arch>
+[[gnu::always_inline]] inline Mask<Arch>
+intersect_watertight_triangle(const WatertightPacket<Arch>& rays, const Mask<Arch>& lanes,
+                              const WatertightTriangle& tri, HitPacket<Arch>& hits) {
+    return intersect_watertight_triangle<AnyHit>(rays, lanes, tri, hits, tri.prim);
 }
 
 /// Packet x block: the block's real lanes in order. Closest hit: returns the lanes whose hit

@@ -70,7 +70,8 @@ const char* name(EmbreeFlags flags);
 /// One triangle geometry (geomID 0) built from a MeshView. The scene keeps its own copies of
 /// positions (padded by one float: Embree loads vertices 16 bytes at a time) and indices, so
 /// the caller's mesh may go away. Queries are const and thread-safe; they never allocate.
-/// Hit conventions are kdpack's: Hit{t, u, v, prim} with u, v Embree's barycentrics.
+/// Hit conventions are kdpack's: Hit{t, u, v, prim, geom, Ng} with u, v Embree's barycentrics
+/// and Ng Embree's unnormalised geometric normal.
 class EmbreeScene {
   public:
     EmbreeScene(EmbreeDevice& device, const MeshView& mesh,
@@ -98,7 +99,7 @@ class EmbreeScene {
 
     /// rtcIntersect4/8/16 (W = 4, 8, 16) with the packet conventions of kdpack::Scene
     /// (kdpack/packet.hpp): active lanes are valid[i] != 0; a hit writes t into rays.tfar and
-    /// u, v, prim_id, geom_id = 0, inst_id = kInvalidPrim; misses and inactive lanes are left
+    /// Ng, u, v, prim_id, geom_id = 0, inst_id = kInvalidPrim; misses and inactive lanes are left
     /// untouched. The packet is copied into an RTCRayHitW (time 0, mask -1) and back: a
     /// few hundred bytes per call.
     template <int W>
