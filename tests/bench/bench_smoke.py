@@ -69,9 +69,10 @@ def check_report(report):
         a = agreement.get(w) if isinstance(agreement, dict) else None
         if not isinstance(a, dict):
             fail(f"agreement.{w} missing")
-        for key in ("rays", "hit_mismatch", "prim_mismatch"):
+        for key in ("rays", "hit_mismatch", "prim_mismatch", "geom_mismatch"):
             check_number(a, key, f"agreement.{w}", int)
         check_number(a, "max_rel_t_err", f"agreement.{w}")
+        check_number(a, "max_ng_err", f"agreement.{w}")
 
 
 def main():
