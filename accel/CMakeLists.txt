@@ -2,6 +2,7 @@
 # Public headers (installed): include/kdpack/ (Scene, queries, build options). Private: src/
 # (the tree, its nodes and builder, the per-ISA packet traversal in src/traversal/).
 add_library(kdpack_accel STATIC
+  src/kd_build_binned.cpp
   src/kd_build_events.cpp
   src/kd_clip.cpp
   src/kd_flatten.cpp

@@ -2,7 +2,9 @@
 //
 // Every node holds, per axis, the sorted list of its triangles' events: "start" and "end" at
 // the lower and upper bound of the triangle's (clipped) box, or one "planar" event when the
-// box is flat in that axis. Events are sorted once, at the root. At each node:
+// box is flat in that axis. Events are sorted once per subtree: at the root of a small scene,
+// or at each subtree the binned splits near the root hand over (kd_build_binned.cpp). At
+// each node:
 //   1. find the cheapest plane: one linear sweep per axis, counting the triangles left of,
 //      in, and right of each candidate plane; in-plane (planar) triangles are costed on
 //      either side and go to the cheaper one;
@@ -21,10 +23,9 @@
 #include <vector>
 
 #include <tbb/parallel_invoke.h>
-#include <tbb/task_arena.h>
 
-#include "arena_threads.hpp"
 #include "kd_build_tree.hpp"
+#include "kd_sah.hpp"
 
 namespace kdpack::detail {
 namespace {
@@ -132,8 +133,8 @@ struct Split {
 
 class Builder {
   public:
-    Builder(const KdBuildInput& input, const KdBuildOptions& options, int depth_limit)
-        : input_(input), options_(options), depth_limit_(depth_limit) {}
+    explicit Builder(const KdBuildContext& context)
+        : input_(context.input), sah_(context.options), depth_limit_(context.depth_limit) {}
 
     /// Builds the subtree of `task` with parallel subtrees near the root.
     KdBuildTree build(NodeTask task, bool parallel) const {
@@ -151,7 +152,7 @@ class Builder {
         KdBuildTree tb, ta;
         tbb::parallel_invoke([&] { tb = build(std::move(children.first), true); },
                              [&] { ta = build(std::move(children.second), true); });
-        return join(split, tb, ta);
+        return join_kd_subtrees(static_cast<std::uint32_t>(split.axis), split.pos, tb, ta);
     }
 
   private:
@@ -169,28 +170,12 @@ class Builder {
     Split find_split(const NodeTask& task) const {
         Split best;
         const std::size_t n = task.tris.size();
-        // Areas in double: a finite voxel's extents reach 2 FLT_MAX, and their products
-        // overflow float from about 1e19 on (the whole tree was one leaf then). The ratios
-        // that reach the cost are at most 1, so the cost stays in float.
-        const double area = task.voxel.surface_area();
-        if (n == 0 || task.depth >= depth_limit_ || !(area > 0.0)) return best;
-        const double inv_area = 1.0 / area;
-        // The reference budget: splits whose children hold more triangles than this in all
-        // are not candidates. A split that duplicates nothing always is, also when rounding
-        // has put the node's duplication an ulp above the budget. An integer, so that the
-        // sweep compares counts without converting them.
-        const double budget =
-            static_cast<double>(n) *
-            (static_cast<double>(options_.max_references_per_triangle) / task.duplication);
-        const std::size_t max_children =
-            budget >= 0x1p63 ? SIZE_MAX : std::max(n, static_cast<std::size_t>(budget));
+        if (n == 0 || task.depth >= depth_limit_ || !(task.voxel.surface_area() > 0.0)) return best;
+        const std::size_t max_children = sah_.max_children(n, task.duplication);
         for (int k = 0; k < 3; ++k) {
             const float lo = task.voxel.lo[k], hi = task.voxel.hi[k];
             if (!(lo < hi)) continue;
-            const int u = (k + 1) % 3, v = (k + 2) % 3;
-            const double eu = double{task.voxel.hi[u]} - task.voxel.lo[u];
-            const double ev = double{task.voxel.hi[v]} - task.voxel.lo[v];
-            const double cap = eu * ev, side = eu + ev;
+            const SplitAreas areas(task.voxel, k);
             const std::vector<Event>& events = task.events[k];
             std::size_t left = 0, right = n;
             for (std::size_t i = 0; i < events.size();) {
@@ -204,12 +189,11 @@ class Builder {
                 // Planes on the voxel boundary would cut off an empty child of zero volume,
                 // which the empty bonus would make attractive forever.
                 if (lo < p && p < hi && left + planars + right <= max_children) {
-                    const auto p_below =
-                        static_cast<float>(2.0 * (cap + (double{p} - lo) * side) * inv_area);
-                    const auto p_above =
-                        static_cast<float>(2.0 * (cap + (double{hi} - p) * side) * inv_area);
-                    const float cost_left = cost(p_below, p_above, left + planars, right);
-                    const float cost_right = cost(p_below, p_above, left, right + planars);
+                    const float p_below = areas.below(p), p_above = areas.above(p);
+                    const float cost_left =
+                        sah_.split_cost(p_below, p_above, left + planars, right);
+                    const float cost_right =
+                        sah_.split_cost(p_below, p_above, left, right + planars);
                     const bool planar_left = cost_left <= cost_right;
                     const float c = planar_left ? cost_left : cost_right;
                     if (c < best.cost) best = {c, k, p, planar_left};
@@ -218,15 +202,8 @@ class Builder {
             }
         }
         // Automatic termination: splitting must beat intersecting everything here.
-        if (!(best.cost <= options_.intersection_cost * static_cast<float>(n))) best.axis = -1;
+        if (!sah_.beats_leaf(best.cost, n)) best.axis = -1;
         return best;
-    }
-
-    float cost(float p_below, float p_above, std::size_t n_below, std::size_t n_above) const {
-        const float lambda = (n_below == 0 || n_above == 0) ? options_.empty_bonus : 1.0f;
-        return lambda * (options_.traversal_cost +
-                         options_.intersection_cost * (p_below * static_cast<float>(n_below) +
-                                                       p_above * static_cast<float>(n_above)));
     }
 
     enum Side : std::uint8_t { kBelowOnly = 0, kAboveOnly = 1, kBoth = 2 };
@@ -307,18 +284,8 @@ class Builder {
                     kept[side[t]][k] += (task.flat[t] >> k & 1u) ? 1 : 2;
                 continue;
             }
-            const Point3 a = corner(tri, 0), b = corner(tri, 1), c = corner(tri, 2);
-            Box3 boxes[2] = {clip_triangle_to_box(a, b, c, child[0].voxel),
-                             clip_triangle_to_box(a, b, c, child[1].voxel)};
-            if (boxes[0].empty() && boxes[1].empty()) {
-                // Only possible through rounding for a triangle touching the voxel; keep it
-                // on both sides rather than lose it.
-                Box3 tri_box;
-                for (const Point3& p : {a, b, c})
-                    tri_box.extend(p);
-                for (int s = 0; s < 2; ++s)
-                    boxes[s] = intersection(tri_box, child[s].voxel);
-            }
+            const std::array<Box3, 2> boxes = clip_triangle_to_children(
+                corner(tri, 0), corner(tri, 1), corner(tri, 2), {child[0].voxel, child[1].voxel});
             for (int s = 0; s < 2; ++s) {
                 if (boxes[s].empty()) continue;
                 const auto local = static_cast<std::uint32_t>(child[s].tris.size());
@@ -395,53 +362,27 @@ class Builder {
         build_serial(std::move(above), above_split, tree, below_slot + 1, scratch);
     }
 
-    /// The tree with an inner root for `split` over the subtrees `below` and `above`.
-    static KdBuildTree join(const Split& split, const KdBuildTree& below,
-                            const KdBuildTree& above) {
-        KdBuildTree tree;
-        const auto below_base = std::uint32_t{1};
-        const auto above_base = static_cast<std::uint32_t>(1 + below.nodes.size());
-        tree.nodes.push_back(
-            {static_cast<std::uint32_t>(split.axis), split.pos, below_base, above_base, 0, 0});
-        const auto append = [&tree](const KdBuildTree& sub, std::uint32_t base) {
-            const auto prim_base = static_cast<std::uint32_t>(tree.prims.size());
-            for (KdBuildNode node : sub.nodes) {
-                if (node.axis == KdBuildNode::kLeaf) {
-                    node.first += prim_base;
-                } else {
-                    node.below += base;
-                    node.above += base;
-                }
-                tree.nodes.push_back(node);
-            }
-            tree.prims.insert(tree.prims.end(), sub.prims.begin(), sub.prims.end());
-        };
-        append(below, below_base);
-        append(above, above_base);
-        return tree;
-    }
-
     const KdBuildInput& input_;
-    const KdBuildOptions& options_;
+    SahModel sah_;
     int depth_limit_;
 };
 
-/// The root task: every triangle with its box and the three event lists, sorted once.
-NodeTask root_task(const KdBuildInput& input, const Box3& bounds, bool parallel) {
+/// The subtree's root task: the references' triangles, flat axes and the three event lists
+/// from their boxes, sorted once.
+NodeTask root_task(const std::vector<KdReference>& refs, const KdSubtreeRoot& root, bool parallel) {
     NodeTask task;
-    task.voxel = bounds;
-    const std::size_t n = input.mesh_tri.size();
+    task.voxel = root.voxel;
+    task.depth = root.depth;
+    task.duplication = root.duplication;
+    const std::size_t n = refs.size();
     task.tris.resize(n);
     task.flat.resize(n);
     for (int k = 0; k < 3; ++k)
         task.events[k].reserve(2 * n);
     for (std::uint32_t t = 0; t < n; ++t) {
-        task.tris[t] = t;
-        Box3 box;
-        for (int c = 0; c < 3; ++c)
-            box.extend(input.mesh.corner(input.mesh_tri[t], c));
-        task.flat[t] = flat_axes(box);
-        add_events(task.events, box, t);
+        task.tris[t] = refs[t].tri;
+        task.flat[t] = flat_axes(refs[t].box);
+        add_events(task.events, refs[t].box, t);
     }
     const auto sort_axis = [&task](int k) {
         std::sort(task.events[k].begin(), task.events[k].end());
@@ -457,21 +398,35 @@ NodeTask root_task(const KdBuildInput& input, const Box3& bounds, bool parallel)
 
 } // namespace
 
-int kd_depth_limit(std::size_t triangle_count, const KdBuildOptions& options) {
-    if (options.max_depth > 0) return std::min(options.max_depth, kKdMaxDepth);
-    const double n = static_cast<double>(std::max<std::size_t>(triangle_count, 1));
-    return std::min(static_cast<int>(std::lround(8.0 + 1.3 * std::log2(n))), kKdMaxDepth);
+KdBuildTree build_event_subtree(const KdBuildContext& context, std::vector<KdReference> refs,
+                                const KdSubtreeRoot& root) {
+    NodeTask task = root_task(refs, root, context.parallel);
+    refs = {}; // the events hold everything the build needs from here on
+    return Builder(context).build(std::move(task), context.parallel);
 }
 
-KdBuildTree build_kd_tree(const KdBuildInput& input, const Box3& bounds,
-                          const KdBuildOptions& options) {
-    const int depth_limit = kd_depth_limit(input.mesh_tri.size(), options);
-    const Builder builder(input, options, depth_limit);
-    if (options.threads == 1) return builder.build(root_task(input, bounds, false), false);
-    const int threads =
-        options.threads > 0 ? arena_threads(options.threads) : tbb::task_arena::automatic;
-    tbb::task_arena arena(threads);
-    return arena.execute([&] { return builder.build(root_task(input, bounds, true), true); });
+KdBuildTree join_kd_subtrees(std::uint32_t axis, float split, const KdBuildTree& below,
+                             const KdBuildTree& above) {
+    KdBuildTree tree;
+    const auto below_base = std::uint32_t{1};
+    const auto above_base = static_cast<std::uint32_t>(1 + below.nodes.size());
+    tree.nodes.push_back({axis, split, below_base, above_base, 0, 0});
+    const auto append = [&tree](const KdBuildTree& sub, std::uint32_t base) {
+        const auto prim_base = static_cast<std::uint32_t>(tree.prims.size());
+        for (KdBuildNode node : sub.nodes) {
+            if (node.axis == KdBuildNode::kLeaf) {
+                node.first += prim_base;
+            } else {
+                node.below += base;
+                node.above += base;
+            }
+            tree.nodes.push_back(node);
+        }
+        tree.prims.insert(tree.prims.end(), sub.prims.begin(), sub.prims.end());
+    };
+    append(below, below_base);
+    append(above, above_base);
+    return tree;
 }
 
 } // namespace kdpack::detail

@@ -1,9 +1,14 @@
 // Internal interfaces between the kd-tree build stages:
+//   kd_build_binned.cpp  the build entry: binned SAH splits of the big nodes near the root,
+//                        each smaller subtree handed to the event sweep
 //   kd_build_events.cpp  event-sweep SAH builder  -> KdBuildTree (pointer-free, child indices)
+//   kd_sah.hpp           the cost model both split searches share
 //   kd_clip.cpp          perfect-split clipping of a triangle to a voxel
 //   kd_flatten.cpp       KdBuildTree -> 8-byte KdNodes + leaf-ordered triangle blocks
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <deque>
 #include <span>
@@ -64,15 +69,57 @@ void require_build_memory(std::size_t triangles, const KdBuildOptions& options);
 /// Depth limit for `triangle_count` triangles under `options` (see KdBuildOptions::max_depth).
 int kd_depth_limit(std::size_t triangle_count, const KdBuildOptions& options);
 
-/// Wald & Havran's O(N log N) SAH build with perfect splits over the triangles of `input`,
-/// inside the voxel `bounds` (their bounding box). Deterministic for any options.threads.
+/// The SAH build with perfect splits over the triangles of `input`, inside the voxel
+/// `bounds` (their bounding box): binned splits for nodes with more than
+/// `binned_min_references` references, Wald & Havran's O(N log N) event sweep below.
+/// Deterministic for any options.threads.
 KdBuildTree build_kd_tree(const KdBuildInput& input, const Box3& bounds,
-                          const KdBuildOptions& options);
+                          const KdBuildOptions& options, std::size_t binned_min_references);
+
+/// One reference of a node: a triangle (an index into the build input) and the bounds of its
+/// part inside the node's voxel.
+struct KdReference {
+    Box3 box;
+    std::uint32_t tri = 0;
+};
+
+/// What the two builders share: the input, the options, the depth limit, and whether they
+/// may spawn TBB tasks (false for options.threads == 1, which runs without TBB).
+struct KdBuildContext {
+    const KdBuildInput& input;
+    const KdBuildOptions& options;
+    int depth_limit = 0;
+    bool parallel = false;
+};
+
+/// Where a subtree starts: its voxel, the depth of its root, and the product of
+/// (N_L + N_R) / N over the splits above it (KdBuildOptions::max_references_per_triangle).
+struct KdSubtreeRoot {
+    Box3 voxel;
+    int depth = 0;
+    double duplication = 1.0;
+};
+
+/// Wald & Havran's O(N log N) event-sweep build of the subtree over `refs` (kd_build_events.cpp):
+/// its event lists are made from the references' boxes and sorted once, here.
+KdBuildTree build_event_subtree(const KdBuildContext& context, std::vector<KdReference> refs,
+                                const KdSubtreeRoot& root);
+
+/// The tree with an inner root splitting axis `axis` at `split` over the subtrees `below` and
+/// `above`.
+KdBuildTree join_kd_subtrees(std::uint32_t axis, float split, const KdBuildTree& below,
+                             const KdBuildTree& above);
 
 /// Bounding box of the part of triangle (a, b, c) inside `voxel`, rounded outwards to float
 /// and intersected with `voxel`; empty when the triangle misses the voxel. Computed in double
 /// (Sutherland-Hodgman against the six planes), so a triangle lying in a plane keeps a flat box.
 Box3 clip_triangle_to_box(Point3 a, Point3 b, Point3 c, const Box3& voxel);
+
+/// The clipped boxes of triangle (a, b, c) in the two children of a split voxel. Should
+/// rounding leave both empty (a triangle touching the voxel), both get the triangle's box
+/// intersected with their voxel instead, so that the triangle is not lost.
+std::array<Box3, 2> clip_triangle_to_children(Point3 a, Point3 b, Point3 c,
+                                              const std::array<Box3, 2>& children);
 
 /// What flattening makes: the nodes, each triangle once and the leaves' references to them.
 struct FlatTree {

@@ -89,4 +89,20 @@ Box3 clip_triangle_to_box(Point3 a, Point3 b, Point3 c, const Box3& voxel) {
     return intersection(clipped, voxel);
 }
 
+std::array<Box3, 2> clip_triangle_to_children(Point3 a, Point3 b, Point3 c,
+                                              const std::array<Box3, 2>& children) {
+    std::array<Box3, 2> boxes = {clip_triangle_to_box(a, b, c, children[0]),
+                                 clip_triangle_to_box(a, b, c, children[1])};
+    if (boxes[0].empty() && boxes[1].empty()) {
+        // Only possible through rounding for a triangle touching the voxel; keep it on both
+        // sides rather than lose it.
+        Box3 tri_box;
+        for (const Point3& p : {a, b, c})
+            tri_box.extend(p);
+        for (int s = 0; s < 2; ++s)
+            boxes[s] = intersection(tri_box, children[s]);
+    }
+    return boxes;
+}
+
 } // namespace kdpack::detail

@@ -102,7 +102,8 @@ Precomputed precompute_in_parallel(const MeshView& mesh, int threads) {
 
 } // namespace
 
-KdTree KdTree::build(const MeshView& mesh, const KdBuildOptions& options, bool watertight) {
+KdTree KdTree::build(const MeshView& mesh, const KdBuildOptions& options, bool watertight,
+                     std::size_t binned_min_references) {
     const auto start = std::chrono::steady_clock::now();
     validate(options);
     detail::require_build_memory(mesh.triangle_count(), options);
@@ -124,7 +125,8 @@ KdTree KdTree::build(const MeshView& mesh, const KdBuildOptions& options, bool w
     if (tris.empty()) {
         built.nodes.emplace_back(); // one empty leaf
     } else {
-        built = detail::build_kd_tree({mesh, mesh_tri}, tree.bounds_, options);
+        built =
+            detail::build_kd_tree({mesh, mesh_tri}, tree.bounds_, options, binned_min_references);
     }
     detail::FlatTree flat{tree.nodes_, tree.triangles_, tree.references_};
     detail::flatten_kd_tree(built, tris, tree.bounds_, options, flat, tree.report_);

@@ -9,6 +9,7 @@
 // as in pbrt-v4), stopping once the closest hit lies before the current cell's exit.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <span>
@@ -51,6 +52,12 @@ static_assert(sizeof(KdTriangle) == 48 && alignof(KdTriangle) == 16);
 
 namespace detail {
 struct KdTreeIo;
+
+/// Nodes with more references than this choose their split by binning (kd_build_binned.cpp);
+/// smaller ones, and so every subtree below them, by the exact event sweep. Where the sweep's
+/// per-subtree sort and O(N) passes start to pay for their exactness: Mitsuba 0.x's gkdtree
+/// switches at the same size (docs/kdtree.md, "Binned splits near the root").
+inline constexpr std::size_t kKdBinnedMinReferences = std::size_t{1} << 16;
 } // namespace detail
 
 /// A built kd-tree. Immutable after build; all queries are const and thread-safe.
@@ -66,9 +73,11 @@ class KdTree {
     /// of 3, invalid_argument for options out of their documented range or a mesh too large
     /// for 30-bit node fields. `watertight`: also keep each triangle's vertices, and answer
     /// every query with the watertight test (Woop, Benthin & Wald 2013) instead of the
-    /// projection test.
+    /// projection test. `binned_min_references`: nodes above this size split by binning
+    /// (detail::kKdBinnedMinReferences; tests lower it to reach that path with small scenes).
     static KdTree build(const MeshView& mesh, const KdBuildOptions& options = {},
-                        bool watertight = false);
+                        bool watertight = false,
+                        std::size_t binned_min_references = detail::kKdBinnedMinReferences);
 
     /// Closest hit within [ray.tmin, ray.tmax]. On a hit sets `hit` and ray.tmax = hit.t and
     /// returns true; on a miss leaves both unchanged. Rays with a NaN/Inf origin or
