@@ -173,6 +173,85 @@ TEST(KdBuild, DeterministicAcrossThreadCounts) {
     EXPECT_TRUE(same_tree(reference, KdTree::build(mesh.view(), serial)));
 }
 
+// --- binned splits near the root (kd_build_binned.cpp) -------------------------------------
+
+/// A threshold low enough that the small scenes get several binned levels above the sweep.
+constexpr std::size_t kLowBinnedThreshold = 200;
+
+KdTree build_binned_from(const TestMesh& mesh, std::size_t threshold, KdBuildOptions options = {},
+                         int threads = 0) {
+    options.threads = threads;
+    return KdTree::build(mesh.view(), options, false, threshold);
+}
+
+TEST(KdBinnedBuild, LowThresholdTreesAreExactlyCoveredAndMatchBruteForce) {
+    std::size_t binned_differently = 0;
+    for (const TestMesh& mesh : small_scenes()) {
+        SCOPED_TRACE(mesh.name);
+        const KdTree tree = build_binned_from(mesh, kLowBinnedThreshold);
+        const KdTree exact = build_binned_from(mesh, SIZE_MAX);
+        // The symmetric scenes' best planes can be bin boundaries: the same tree.
+        binned_differently += same_tree(tree, exact) ? 0 : 1;
+        const std::vector<test::LeafInfo> leaves = test::check_structure(tree);
+        test::expect_no_empty_inner_nodes(tree);
+        expect_exact_coverage(mesh, tree, leaves);
+        test::expect_report_consistent(tree, mesh.triangle_count());
+        const std::vector<Ray> rays = test::random_rays(test::mesh_bounds(mesh.view()), 4000, 3);
+        EXPECT_GT(
+            test::expect_matches_brute_force(tree, test::BruteForce(mesh.view()), rays, mesh.name),
+            400u);
+        // Binning prices fewer planes than the sweep, but near the root only: the tree's
+        // SAH cost stays close to the exact build's.
+        EXPECT_LT(tree.report().sah_cost, 1.15 * exact.report().sah_cost);
+    }
+    EXPECT_GE(binned_differently, 3u) << "the binned path was not taken";
+}
+
+TEST(KdBinnedBuild, DeterministicAcrossThreadCounts) {
+    // Binned levels, then parallel event-sweep subtrees below them.
+    const TestMesh mesh = test::random_soup(20000, 7);
+    const KdTree reference = build_binned_from(mesh, 2000, {}, 1);
+    for (int threads : {2, 0})
+        EXPECT_TRUE(same_tree(reference, build_binned_from(mesh, 2000, {}, threads)))
+            << "threads = " << threads;
+}
+
+TEST(KdBinnedBuild, TheDefaultThresholdBinsSceneAboveIt) {
+    // Just above kKdBinnedMinReferences triangles: the root is binned with the default
+    // threshold, its children go to the sweep.
+    const TestMesh mesh = test::random_soup(detail::kKdBinnedMinReferences + 4000, 13);
+    const KdTree tree = KdTree::build(mesh.view());
+    const KdTree exact = build_binned_from(mesh, SIZE_MAX);
+    EXPECT_FALSE(same_tree(tree, exact)) << "the root was not binned";
+    test::check_structure(tree);
+    test::expect_report_consistent(tree, mesh.triangle_count());
+    EXPECT_LT(tree.report().sah_cost, 1.05 * exact.report().sah_cost);
+    const std::vector<Ray> rays = test::random_rays(test::mesh_bounds(mesh.view()), 1000, 9);
+    EXPECT_GT(
+        test::expect_matches_brute_force(tree, test::BruteForce(mesh.view()), rays, mesh.name),
+        500u);
+}
+
+TEST(KdBinnedBuild, TheReferenceBudgetAndDepthLimitHold) {
+    // The fan's splits all duplicate: binning must respect the budget as the sweep does.
+    const TestMesh fan = test::disc_fan(1024);
+    for (float budget : {KdBuildOptions{}.max_references_per_triangle, 8.0f, 1.0f}) {
+        SCOPED_TRACE(budget);
+        KdBuildOptions options;
+        options.max_references_per_triangle = budget;
+        const KdTree tree = build_binned_from(fan, 64, options);
+        EXPECT_LE(static_cast<double>(tree.report().references),
+                  static_cast<double>(budget) * static_cast<double>(fan.triangle_count()));
+        expect_exact_coverage(fan, tree, test::check_structure(tree));
+    }
+    KdBuildOptions shallow;
+    shallow.max_depth = 2;
+    const TestMesh soup = test::random_soup(3000, 11);
+    const KdTree limited = build_binned_from(soup, 64, shallow);
+    EXPECT_EQ(limited.report().max_depth, 2);
+    expect_exact_coverage(soup, limited, test::check_structure(limited));
+}
+
 // The precompute runs in chunks of 32k triangles on the build's threads: with several
 // chunks and rejected triangles scattered through them, the kept triangles, their order and
 // the counts are those of one serial precompute_mesh call, whatever the thread count.
