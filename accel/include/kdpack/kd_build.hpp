@@ -6,6 +6,9 @@
 //     C = lambda * (K_T + K_I * (SA(VL)/SA(V) * NL + SA(VR)/SA(V) * NR)),
 // with lambda = empty_bonus when one side is empty and 1 otherwise; a voxel becomes a leaf
 // when the cheapest split costs more than making it a leaf (K_I * N) or at the depth limit.
+// Nodes of more than 65,536 references near the root price only 128 binned planes per axis
+// with the same cost (Shevtsov, Soupikov & Kapustin 2007) and hand smaller subtrees to the
+// exact sweep.
 // The algorithm, the measurements behind the default constants and the tree statistics are
 // in docs/kdtree.md.
 #pragma once
