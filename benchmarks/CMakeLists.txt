@@ -1,5 +1,12 @@
 find_package(benchmark CONFIG REQUIRED)
 find_package(cxxopts CONFIG REQUIRED)
+# GCC 12 at -O3 reports cxxopts' integer parsing (a std::string assigned a one-character
+# literal) as a -Wrestrict overlap in the files that declare integer options: a false positive
+# in libstdc++ (GCC bug 105329).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  set_source_files_properties(kd_build_stats.cpp kdpack_bench/options.cpp PROPERTIES
+                              COMPILE_OPTIONS -Wno-restrict)
+endif()
 
 # Kernel throughput, every SIMD kernel against its scalar reference (docs/vectorization.md).
 add_executable(kdpack-bench-kernels bench_kernels.cpp)
@@ -19,11 +26,6 @@ if(TARGET kdpack_tools)
   add_executable(kdpack-build-stats kd_build_stats.cpp)
   target_link_libraries(kdpack-build-stats PRIVATE kdpack::kdpack kdpack::tools cxxopts::cxxopts
                         kdpack_warnings)
-  # GCC 12 at -O3 reports cxxopts' integer parsing (a std::string assigned a one-character
-  # literal) as a -Wrestrict overlap: a false positive in libstdc++ (GCC bug 105329).
-  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-    target_compile_options(kdpack-build-stats PRIVATE -Wno-restrict)
-  endif()
   # Packet traversal counters and single-thread speeds per mode (docs/traversal.md).
   add_executable(kdpack-traversal-stats traversal_stats.cpp)
   target_link_libraries(kdpack-traversal-stats PRIVATE kdpack::bench_cases kdpack::tools
