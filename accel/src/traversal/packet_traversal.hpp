@@ -71,6 +71,14 @@ template <class Arch>
     return to_bitmask<Arch>(xsimd::bool_cast(bits < Ints<Arch>(0)));
 }
 
+/// `x`, through an empty asm statement that the optimizer must execute exactly where it is
+/// written: a value chosen by a branch whose one side returns kept_in_branch(...) stays a
+/// branch (a volatile asm cannot be executed speculatively, so no conditional move).
+[[gnu::always_inline]] inline std::uint32_t kept_in_branch(std::uint32_t x) {
+    asm volatile("" : "+r"(x));
+    return x;
+}
+
 /// The per-axis terms of a register packet's split band, as a position offset towards the
 /// far side: sign(1/D) * kSplitBand * (max |O| + max |D| * |t|) = constant + per_t * |t|
 /// (as kd_traverse.cpp).
@@ -252,7 +260,10 @@ void traverse_kd_packets(std::span<const KdNode> nodes, std::span<const Triangle
             push_far(far, near_end, far_start);
             return near;
         }
-        return to_far ? far : near;
+        // A branch, not a conditional move: the next node's load is then issued on the
+        // predicted side at once instead of waiting for this step's float math (GCC 12
+        // if-converts the plain ?: and the walk becomes one long dependency chain).
+        return to_far ? kept_in_branch(far) : near;
     };
 
     // A leaf: every referenced triangle against every packet with active lanes, in storage
