@@ -218,6 +218,53 @@ TEST_F(EmbreeAdapter, BuildReportsTimeAndMemory) {
     EXPECT_LT(device_.bytes(), before + 1024 * 1024); // released (Embree may keep a little)
 }
 
+// Several geometries: geomID in list order and prim_id within the geometry, as kdpack::Scene
+// numbers them, and geometry masks that rays (single, packet, stream) carry to Embree.
+TEST_F(EmbreeAdapter, SeveralGeometriesReportTheirIdAndHonourMasks) {
+    Mesh near_square = square(); // z = 5
+    Mesh far_square = square();
+    for (std::size_t i = 2; i < far_square.positions.size(); i += 3)
+        far_square.positions[i] = 7.0f;
+    const SceneGeometry geometries[] = {{far_square.view(), 0x1u}, {near_square.view(), 0x2u}};
+    const EmbreeScene scene(device_, geometries, EmbreeQuality::high, EmbreeFlags::robust);
+    Ray ray = kProbes[1].ray; // prim 1 of either square
+    Hit hit;
+    ASSERT_TRUE(scene.intersect1(ray, hit));
+    EXPECT_EQ(hit.geom, 1u);
+    EXPECT_EQ(hit.prim, 1u);
+    EXPECT_NEAR(hit.t, 5.0f, 1e-5f);
+
+    Ray masked = kProbes[1].ray;
+    masked.mask = 0x1u; // skips the near square
+    ASSERT_TRUE(scene.intersect1(masked, hit));
+    EXPECT_EQ(hit.geom, 0u);
+    EXPECT_NEAR(hit.t, 7.0f, 1e-5f);
+    masked.mask = 0x4u; // skips both
+    masked.tmax = kInfinity;
+    EXPECT_FALSE(scene.occluded1(masked));
+
+    const std::vector<Ray> rays = {kProbes[0].ray, masked};
+    std::vector<Hit> hits(rays.size());
+    scene.intersect1M(rays, hits, Coherence::incoherent);
+    EXPECT_EQ(hits[0].geom, 1u);
+    EXPECT_EQ(hits[0].prim, 0u);
+    EXPECT_FALSE(hits[1].valid());
+
+    RayPacket<4> packet{};
+    HitPacket<4> packet_hits{};
+    clear_hits(packet_hits);
+    for (int lane = 0; lane < 4; ++lane) {
+        Ray r = kProbes[0].ray;
+        r.mask = lane % 2 == 0 ? 0xffffffffu : 0x1u;
+        set_ray(packet, lane, r);
+    }
+    const std::array<int, 4> valid = {-1, -1, -1, -1};
+    scene.intersect<4>(packet, packet_hits, valid, Coherence::incoherent);
+    EXPECT_EQ(packet_hits.geom_id[0], 1u);
+    EXPECT_EQ(packet_hits.geom_id[1], 0u);
+    EXPECT_NEAR(packet.tfar[1], 7.0f, 1e-5f);
+}
+
 TEST_F(EmbreeAdapter, BadInputIsAKdpackError) {
     EXPECT_THROW(EmbreeDevice("threads=two,bogus_option=1"), Error);
     Mesh bad = square();

@@ -1,7 +1,9 @@
 #include "kdpack_tools/embree_scene.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
+#include <string>
 
 #include "kdpack/error.hpp"
 
@@ -31,7 +33,7 @@ RTCIntersectContext context_for(Coherence coherence) {
     return context;
 }
 
-/// kdpack's ray as Embree's (time 0; mask -1 because Debian's build has ray masks enabled).
+/// kdpack's ray as Embree's (time 0; Debian's build has ray masks enabled, so the mask counts).
 RTCRay to_embree(const Ray& r) {
     RTCRay e;
     e.org_x = r.origin.x;
@@ -43,7 +45,7 @@ RTCRay to_embree(const Ray& r) {
     e.dir_z = r.direction.z;
     e.time = 0.0f;
     e.tfar = r.tmax;
-    e.mask = 0xffffffffu;
+    e.mask = r.mask;
     e.id = 0;
     e.flags = 0;
     return e;
@@ -108,7 +110,7 @@ void copy_rays(const RayPacket<W>& in, EmbreeRay& out) {
         out.dir_z[i] = in.dir_z[i];
         out.time[i] = 0.0f;
         out.tfar[i] = in.tfar[i];
-        out.mask[i] = 0xffffffffu;
+        out.mask[i] = in.mask[i];
         out.id[i] = static_cast<unsigned>(i);
         out.flags[i] = 0;
     }
@@ -174,18 +176,26 @@ const char* name(EmbreeFlags flags) {
 
 EmbreeScene::EmbreeScene(EmbreeDevice& device, const MeshView& mesh, EmbreeQuality quality,
                          EmbreeFlags flags)
-    : quality_(quality), flags_(flags) {
-    if (mesh.positions.size() % 3 != 0 || mesh.indices.size() % 3 != 0)
-        throw Error(ErrorCode::invalid_mesh, "EmbreeScene: buffer length not a multiple of 3");
-    const std::size_t vertices = mesh.vertex_count();
-    if (std::any_of(mesh.indices.begin(), mesh.indices.end(),
-                    [vertices](std::uint32_t i) { return i >= vertices; }))
-        throw Error(ErrorCode::invalid_mesh, "EmbreeScene: vertex index out of range");
+    : EmbreeScene(device, std::span<const SceneGeometry>(std::array{SceneGeometry{mesh}}), quality,
+                  flags) {}
 
-    // Own, padded copies: Embree reads the last vertex with a 16-byte load.
-    positions_.assign(mesh.positions.begin(), mesh.positions.end());
-    positions_.push_back(0.0f);
-    indices_.assign(mesh.indices.begin(), mesh.indices.end());
+EmbreeScene::EmbreeScene(EmbreeDevice& device, std::span<const SceneGeometry> geometries,
+                         EmbreeQuality quality, EmbreeFlags flags)
+    : quality_(quality), flags_(flags) {
+    for (std::size_t g = 0; g < geometries.size(); ++g) {
+        const MeshView& mesh = geometries[g].mesh;
+        const std::string which = "EmbreeScene: geometry " + std::to_string(g) + ": ";
+        if (mesh.positions.size() % 3 != 0 || mesh.indices.size() % 3 != 0)
+            throw Error(ErrorCode::invalid_mesh, which + "buffer length not a multiple of 3");
+        const std::size_t vertices = mesh.vertex_count();
+        if (std::any_of(mesh.indices.begin(), mesh.indices.end(),
+                        [vertices](std::uint32_t i) { return i >= vertices; }))
+            throw Error(ErrorCode::invalid_mesh, which + "vertex index out of range");
+        // Own, padded copies: Embree reads the last vertex with a 16-byte load.
+        positions_.emplace_back(mesh.positions.begin(), mesh.positions.end());
+        positions_.back().push_back(0.0f);
+        indices_.emplace_back(mesh.indices.begin(), mesh.indices.end());
+    }
 
     const std::int64_t before = device.bytes();
     device.reset_peak();
@@ -199,15 +209,19 @@ EmbreeScene::EmbreeScene(EmbreeDevice& device, const MeshView& mesh, EmbreeQuali
                                               RTC_BUILD_QUALITY_HIGH};
     rtcSetSceneBuildQuality(scene_, kQualities[static_cast<int>(quality)]);
 
-    RTCGeometry geometry = rtcNewGeometry(device.handle(), RTC_GEOMETRY_TYPE_TRIANGLE);
-    rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                               positions_.data(), 0, 3 * sizeof(float), vertices);
-    rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                               indices_.data(), 0, 3 * sizeof(std::uint32_t),
-                               mesh.triangle_count());
-    rtcCommitGeometry(geometry);
-    rtcAttachGeometryByID(scene_, geometry, 0);
-    rtcReleaseGeometry(geometry); // the scene holds it now
+    for (std::size_t g = 0; g < geometries.size(); ++g) {
+        RTCGeometry geometry = rtcNewGeometry(device.handle(), RTC_GEOMETRY_TYPE_TRIANGLE);
+        rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                   positions_[g].data(), 0, 3 * sizeof(float),
+                                   geometries[g].mesh.vertex_count());
+        rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                   indices_[g].data(), 0, 3 * sizeof(std::uint32_t),
+                                   geometries[g].mesh.triangle_count());
+        rtcSetGeometryMask(geometry, geometries[g].mask);
+        rtcCommitGeometry(geometry);
+        rtcAttachGeometryByID(scene_, geometry, static_cast<unsigned>(g));
+        rtcReleaseGeometry(geometry); // the scene holds it now
+    }
     rtcCommitScene(scene_);
     build_ms_ =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

@@ -19,6 +19,7 @@
 #include "kdpack/mesh.hpp"
 #include "kdpack/packet.hpp"
 #include "kdpack/ray.hpp"
+#include "kdpack/scene.hpp"
 
 namespace kdpack::tools {
 
@@ -67,14 +68,22 @@ enum class Coherence { coherent, incoherent };
 const char* name(EmbreeQuality quality);
 const char* name(EmbreeFlags flags);
 
-/// One triangle geometry (geomID 0) built from a MeshView. The scene keeps its own copies of
-/// positions (padded by one float: Embree loads vertices 16 bytes at a time) and indices, so
-/// the caller's mesh may go away. Queries are const and thread-safe; they never allocate.
-/// Hit conventions are kdpack's: Hit{t, u, v, prim, geom, Ng} with u, v Embree's barycentrics
-/// and Ng Embree's unnormalised geometric normal.
+/// Triangle geometries built from MeshViews, geometry g of the list attached as geomID g with
+/// its mask (kdpack::Scene's numbering, so the two report the same geom_id). The scene keeps
+/// its own copies of positions (padded by one float: Embree loads vertices 16 bytes at a
+/// time) and indices, so the caller's meshes may go away. Queries are const and thread-safe;
+/// they never allocate. Hit conventions are kdpack's: Hit{t, u, v, prim, geom, Ng} with u, v
+/// Embree's barycentrics and Ng Embree's unnormalised geometric normal; rays carry their mask
+/// (Ray::mask, RayPacket::mask) to Embree.
 class EmbreeScene {
   public:
+    /// One geometry (geomID 0) of `mesh`, mask all ones.
     EmbreeScene(EmbreeDevice& device, const MeshView& mesh,
+                EmbreeQuality quality = EmbreeQuality::high, EmbreeFlags flags = EmbreeFlags::fast);
+    /// The geometries of `geometries`, in order. Throws kdpack::Error (invalid_mesh, naming the
+    /// geometry) for a buffer length not a multiple of 3 or an index out of range, and for an
+    /// error Embree reports.
+    EmbreeScene(EmbreeDevice& device, std::span<const SceneGeometry> geometries,
                 EmbreeQuality quality = EmbreeQuality::high, EmbreeFlags flags = EmbreeFlags::fast);
     ~EmbreeScene();
     EmbreeScene(const EmbreeScene&) = delete;
@@ -99,8 +108,8 @@ class EmbreeScene {
 
     /// rtcIntersect4/8/16 (W = 4, 8, 16) with the packet conventions of kdpack::Scene
     /// (kdpack/packet.hpp): active lanes are valid[i] != 0; a hit writes t into rays.tfar and
-    /// Ng, u, v, prim_id, geom_id = 0, inst_id = kInvalidPrim; misses and inactive lanes are left
-    /// untouched. The packet is copied into an RTCRayHitW (time 0, mask -1) and back: a
+    /// Ng, u, v, prim_id, geom_id, inst_id = kInvalidPrim; misses and inactive lanes are left
+    /// untouched. The packet is copied into an RTCRayHitW (time 0) and back: a
     /// few hundred bytes per call.
     template <int W>
     void intersect(RayPacket<W>& rays, HitPacket<W>& hits,
@@ -122,8 +131,9 @@ class EmbreeScene {
 
   private:
     RTCScene scene_ = nullptr;
-    std::vector<float> positions_;       // 3 floats per vertex + 1 float of padding
-    std::vector<std::uint32_t> indices_; // 3 per triangle
+    /// Per geometry: 3 floats per vertex + 1 float of padding, and 3 indices per triangle.
+    std::vector<std::vector<float>> positions_;
+    std::vector<std::vector<std::uint32_t>> indices_;
     double build_ms_ = 0.0;
     std::int64_t bytes_ = 0;
     std::int64_t peak_build_bytes_ = 0;
