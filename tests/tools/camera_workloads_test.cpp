@@ -3,6 +3,7 @@
 // incoming side, cosine distribution, determinism).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -77,13 +78,30 @@ TEST(Camera, TableCoversTheSharedScenesAndFallsBackToFraming) {
         EXPECT_NO_THROW(PinholeCamera(*v, 1.0f)) << stem;
     }
     EXPECT_FALSE(table_view("my_mesh").has_value());
-    const Box3 box{{-1, -1, -1}, {1, 1, 1}};
-    const View framed = view_for("my_mesh", box);
-    EXPECT_EQ(framed.look_at, (Point3{0, 0, 0}));
-    // The bounding sphere (radius sqrt 3) fits in the vertical field of view.
-    const float distance = length(framed.eye - framed.look_at);
-    EXPECT_GT(std::asin(std::sqrt(3.0f) / distance), 0.0f);
-    EXPECT_LT(2.0f * std::asin(std::sqrt(3.0f) / distance), framed.vfov_deg * kDegree);
+    // An unknown scene's box, a flat one like a scan of a relief, is framed: every corner
+    // inside the square image, and the box fills it (some corner near its edge).
+    for (const Box3& box : {Box3{{-1, -1, -1}, {1, 1, 1}}, Box3{{10, 0, -3}, {30, 2, 5}}}) {
+        const View framed = view_for("my_mesh", box);
+        EXPECT_EQ(framed.look_at, box.center());
+        EXPECT_FALSE(box.contains(framed.eye));
+        const PinholeCamera camera(framed, 1.0f);
+        const Vec3 right = normalize(cross(camera.forward(), framed.up));
+        const Vec3 up = cross(right, camera.forward());
+        const float half = std::tan(0.5f * framed.vfov_deg * kDegree);
+        float widest = 0.0f;
+        for (int corner = 0; corner < 8; ++corner) {
+            const Point3 c{corner & 1 ? box.hi.x : box.lo.x, corner & 2 ? box.hi.y : box.lo.y,
+                           corner & 4 ? box.hi.z : box.lo.z};
+            const Vec3 d = c - framed.eye;
+            const float depth = dot(d, camera.forward());
+            ASSERT_GT(depth, 0.0f);
+            const float sx = dot(d, right) / (depth * half), sy = dot(d, up) / (depth * half);
+            EXPECT_LE(std::abs(sx), 0.9001f) << corner;
+            EXPECT_LE(std::abs(sy), 0.9001f) << corner;
+            widest = std::max({widest, std::abs(sx), std::abs(sy)});
+        }
+        EXPECT_GT(widest, 0.89f);
+    }
 }
 
 /// Hits of the grid (y = 0) for rays coming down from above, computed analytically.

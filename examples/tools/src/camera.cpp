@@ -1,5 +1,6 @@
 #include "kdpack_tools/camera.hpp"
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -56,10 +57,31 @@ std::optional<View> table_view(std::string_view stem) {
 View view_for(std::string_view stem, const Box3& bounds) {
     if (auto v = table_view(stem)) return *v;
     View v;
-    v.look_at = bounds.empty() ? Point3{} : bounds.center();
-    const float radius = bounds.empty() ? 1.0f : std::max(0.5f * length(bounds.diagonal()), 1e-6f);
-    const float distance = 1.3f * radius / std::sin(0.5f * v.vfov_deg * kDegree);
-    v.eye = v.look_at + distance * normalize(Vec3{0.45f, 0.35f, 1.0f});
+    if (bounds.empty()) {
+        v.eye = {0.0f, 0.0f, 3.0f};
+        return v;
+    }
+    v.look_at = bounds.center();
+    // The nearest eye on the ray from the centre along `back` that sees all 8 corners within
+    // kFill of the half field of view, vertically and horizontally (a square image; a wider
+    // one sees more): corner p, at depth D - dot(p, back) in front of an eye at distance D,
+    // needs D >= dot(p, back) + max(|p.right|, |p.up|) / (kFill tan(fov / 2)).
+    constexpr float kFill = 0.9f;
+    const Vec3 back = normalize(Vec3{0.45f, 0.35f, 1.0f});
+    const Vec3 right = normalize(cross(-back, v.up));
+    const Vec3 up = cross(right, -back);
+    const float slope = kFill * std::tan(0.5f * v.vfov_deg * kDegree);
+    const float extent = std::max(0.5f * length(bounds.diagonal()), 1e-6f);
+    float distance = 0.0f;
+    for (int corner = 0; corner < 8; ++corner) {
+        const Point3 c{corner & 1 ? bounds.hi.x : bounds.lo.x,
+                       corner & 2 ? bounds.hi.y : bounds.lo.y,
+                       corner & 4 ? bounds.hi.z : bounds.lo.z};
+        const Vec3 p = c - v.look_at;
+        const float lateral = std::max(std::abs(dot(p, right)), std::abs(dot(p, up)));
+        distance = std::max(distance, dot(p, back) + lateral / slope);
+    }
+    v.eye = v.look_at + std::max(distance, extent) * back;
     return v;
 }
 

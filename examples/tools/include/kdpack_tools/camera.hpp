@@ -28,9 +28,10 @@ struct View {
 /// cornell_box, default. nullopt for other names.
 std::optional<View> table_view(std::string_view stem);
 
-/// table_view(stem), or for an unknown scene a view from the front-right-above that frames
-/// `bounds` (looking at its centre from 1.3 times the distance at which its bounding sphere
-/// fills the vertical field of view).
+/// table_view(stem), or for an unknown scene a view from the front-right-above (y up) that
+/// frames `bounds`: looking at its centre from the nearest distance at which all 8 corners of
+/// the box lie within 90 % of the half field of view of a square image (a wider image shows
+/// more around it), never inside the box.
 View view_for(std::string_view stem, const Box3& bounds);
 
 /// Parses a --camera override "ex,ey,ez,lx,ly,lz,fov" (eye, look-at point, vertical fov in
