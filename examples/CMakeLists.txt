@@ -6,7 +6,8 @@
 add_executable(kdpack-minimal minimal.cpp)
 target_link_libraries(kdpack-minimal PRIVATE kdpack::kdpack kdpack_warnings)
 
-# kdpack-render: AO + point-light renderer, kdpack or Embree backend, debug views, PNG output.
+# kdpack-render: path tracer (or AO) with a point light, kdpack or Embree backend, debug views,
+# PNG output.
 if(KDPACK_WITH_TOOLS AND KDPACK_WITH_EMBREE AND TARGET kdpack_tools)
   find_package(cxxopts CONFIG REQUIRED)
   add_executable(kdpack-render
@@ -14,6 +15,9 @@ if(KDPACK_WITH_TOOLS AND KDPACK_WITH_EMBREE AND TARGET kdpack_tools)
     render/options.cpp
     render/render_loop.cpp
     render/shading.cpp
+    render/path_tracer.cpp
+    render/lighting.cpp
+    render/tone_map.cpp
     render/kdpack_backend.cpp
     render/embree_backend.cpp
     render/debug_views.cpp

@@ -1,7 +1,7 @@
 // The tracer a render runs on. The render loop hands it whole batches -- all primary packets
-// of a tile, then all shadow and AO rays of the tile as one stream -- so the one virtual
-// call per batch of hundreds of rays costs nothing measurable, and kdpack and Embree get
-// exactly the same rays in the same order.
+// of a tile, then the tile's shadow, AO or bounce rays of one path depth as one stream -- so
+// the one virtual call per batch of hundreds of rays costs nothing measurable, and kdpack and
+// Embree get the same rays in the same order.
 #pragma once
 
 #include <array>
@@ -30,6 +30,9 @@ class TraceBackend {
     /// hits must be cleared, a hit writes t into the ray's tfar.
     virtual void intersect(std::span<PrimaryPacket> packets, std::span<PrimaryHits> hits,
                            std::span<const LaneMask> masks) const = 0;
+    /// hits[i] = the closest hit of rays[i] (geom, prim, t, u, v, Ng), or Hit{} on a miss;
+    /// incoherent rays (diffuse bounces), the stream API.
+    virtual void intersect(std::span<const Ray> rays, std::span<Hit> hits) const = 0;
     /// occluded[i] = 1 if rays[i] hits anything within [tmin, tmax], else 0.
     virtual void occluded(std::span<const Ray> rays, std::span<std::uint8_t> occluded) const = 0;
 };

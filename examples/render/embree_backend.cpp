@@ -9,6 +9,10 @@ void EmbreeBackend::intersect(std::span<PrimaryPacket> packets, std::span<Primar
                          tools::Coherence::coherent);
 }
 
+void EmbreeBackend::intersect(std::span<const Ray> rays, std::span<Hit> hits) const {
+    scene_.intersect1M(rays, hits, tools::Coherence::incoherent);
+}
+
 void EmbreeBackend::occluded(std::span<const Ray> rays, std::span<std::uint8_t> occluded) const {
     scene_.occluded1M(rays, occluded, tools::Coherence::incoherent);
 }

@@ -23,6 +23,10 @@ void KdpackBackend::intersect(std::span<PrimaryPacket> packets, std::span<Primar
     }
 }
 
+void KdpackBackend::intersect(std::span<const Ray> rays, std::span<Hit> hits) const {
+    scene_.intersect(rays, hits, {.coherence = Coherence::incoherent});
+}
+
 void KdpackBackend::occluded(std::span<const Ray> rays, std::span<std::uint8_t> occluded) const {
     scene_.occluded(rays, occluded);
 }

@@ -13,6 +13,7 @@ class KdpackBackend final : public TraceBackend {
     std::string_view name() const override { return "kdpack"; }
     void intersect(std::span<PrimaryPacket> packets, std::span<PrimaryHits> hits,
                    std::span<const LaneMask> masks) const override;
+    void intersect(std::span<const Ray> rays, std::span<Hit> hits) const override;
     void occluded(std::span<const Ray> rays, std::span<std::uint8_t> occluded) const override;
 
   private:

@@ -12,6 +12,7 @@
 #include "kdpack_tools/pixel_order.hpp"
 #include "kdpack_tools/progress.hpp"
 #include "kdpack_tools/random.hpp"
+#include "tone_map.hpp"
 
 namespace kdpack::render {
 
@@ -34,28 +35,13 @@ constexpr int block_y(int p) {
     return tools::morton_y(p) * kBlock;
 }
 
-// Seeds of the per-pixel random streams: one for the pixel jitter, one for the AO rays, so
-// that both backends draw exactly the same numbers for the same pixel and sample.
-std::uint64_t pixel_seed(std::uint64_t pixel, int sample, std::uint64_t stream) {
-    return (pixel << 24 | std::uint64_t(sample) << 2 | stream) * 0x9e3779b97f4a7c15ull;
-}
-
 // Per-thread buffers, sized once for the largest tile (no allocation per tile).
 struct TileScratch {
     std::array<PrimaryPacket, kPackets> packets;
     std::array<PrimaryHits, kPackets> hits;
     std::array<LaneMask, kPackets> masks;
     std::array<Rgb, kTilePixels> sum;
-    std::array<SurfacePoint, kTilePixels> points;
-    std::array<int, kTilePixels> point_pixel; // tile-local pixel of each surface point
-    std::array<int, kTilePixels + 1>
-        first_ray; // its secondary rays: [first_ray[i], first_ray[i+1])
-    std::vector<Ray> secondary;
-    std::vector<std::uint8_t> occluded;
-
-    explicit TileScratch(const Lighting& lighting)
-        : secondary(std::size_t(kTilePixels) * max_secondary_rays(lighting)),
-          occluded(secondary.size()) {}
+    std::vector<PrimaryHit> primary_hits = std::vector<PrimaryHit>(kTilePixels);
 };
 
 struct TileRect {
@@ -66,7 +52,8 @@ class TileRenderer {
   public:
     TileRenderer(const RenderJob& job, const tools::PinholeCamera& camera,
                  const TraceBackend& backend, RenderResult& result)
-        : job_(job), camera_(camera), backend_(backend), result_(result), scratch_(job.lighting) {}
+        : job_(job), camera_(camera), backend_(backend), result_(result),
+          path_tracer_(job.path, backend), ao_shader_(job.lighting, job.meshes, backend) {}
 
     void render(const TileRect& tile);
     std::uint64_t primary_traced = 0, secondary_traced = 0;
@@ -80,6 +67,8 @@ class TileRenderer {
     const TraceBackend& backend_;
     RenderResult& result_;
     TileScratch scratch_;
+    PathTracer path_tracer_;
+    AoShader ao_shader_;
 };
 
 void TileRenderer::trace_primary(const TileRect& tile, int sample) {
@@ -107,10 +96,9 @@ void TileRenderer::trace_primary(const TileRect& tile, int sample) {
     backend_.intersect(scratch_.packets, scratch_.hits, scratch_.masks);
 }
 
+// Misses and the debug views are done here; shaded hits go to the mode's integrator.
 void TileRenderer::shade_hits(const TileRect& tile, int sample) {
-    const Lighting& lighting = job_.lighting;
-    int points = 0;
-    int rays = 0;
+    std::size_t count = 0;
     for (int p = 0; p < kPackets; ++p) {
         for (int lane = 0; lane < kPacketWidth; ++lane) {
             if (scratch_.masks[p][lane] == 0) continue;
@@ -121,7 +109,7 @@ void TileRenderer::shade_hits(const TileRect& tile, int sample) {
             const Ray ray = ray_at(scratch_.packets[p], lane);
             const Hit hit = hit_at(scratch_.packets[p], scratch_.hits[p], lane);
             const std::size_t pixel = std::size_t(y) * job_.width + x;
-            if (sample == 0) result_.primary_prims[pixel] = hit.prim;
+            if (sample == 0) result_.primary_hits[pixel] = {hit.geom, hit.prim};
             Rgb& sum = scratch_.sum[local];
             if (!hit.valid()) {
                 if (job_.kind == ImageKind::shaded) {
@@ -132,37 +120,22 @@ void TileRenderer::shade_hits(const TileRect& tile, int sample) {
                 }
                 continue;
             }
-            const SurfacePoint point = surface_at(*job_.mesh, ray, hit, lighting);
             if (job_.kind == ImageKind::normals) {
-                sum = {0.5f + 0.5f * point.normal.x, 0.5f + 0.5f * point.normal.y,
-                       0.5f + 0.5f * point.normal.z};
+                const Vec3 n = facing_normal(ray, hit);
+                sum = {0.5f + 0.5f * n.x, 0.5f + 0.5f * n.y, 0.5f + 0.5f * n.z};
                 continue;
             }
             if (job_.kind == ImageKind::depth) {
                 sum.r = hit.t * length(ray.direction); // distance from the eye
                 continue;
             }
-            scratch_.point_pixel[points] = local;
-            scratch_.points[points] = point;
-            scratch_.first_ray[points] = rays;
-            rays += secondary_rays(point, lighting, pixel_seed(pixel, sample, 1),
-                                   std::span(scratch_.secondary).subspan(rays));
-            ++points;
+            scratch_.primary_hits[count++] = {local, pixel, ray, hit};
         }
     }
-    scratch_.first_ray[points] = rays;
-    if (rays == 0) return;
-    const std::span<const Ray> stream(scratch_.secondary.data(), rays);
-    const std::span<std::uint8_t> occluded(scratch_.occluded.data(), rays);
-    backend_.occluded(stream, occluded);
-    secondary_traced += rays;
-    for (int i = 0; i < points; ++i) {
-        const int first = scratch_.first_ray[i];
-        const Rgb c = shade(scratch_.points[i], lighting,
-                            occluded.subspan(first, scratch_.first_ray[i + 1] - first));
-        Rgb& sum = scratch_.sum[scratch_.point_pixel[i]];
-        sum = {sum.r + c.r, sum.g + c.g, sum.b + c.b};
-    }
+    const std::span<const PrimaryHit> hits(scratch_.primary_hits.data(), count);
+    secondary_traced += job_.mode == ShadingMode::path
+                            ? path_tracer_.trace(hits, sample, scratch_.sum)
+                            : ao_shader_.trace(hits, sample, scratch_.sum);
 }
 
 void TileRenderer::render(const TileRect& tile) {
@@ -199,7 +172,7 @@ RenderResult render(const RenderJob& job, const TraceBackend& backend, bool show
     RenderResult result;
     result.image = Image(job.width, job.height);
     result.image.linear = job.kind == ImageKind::shaded;
-    result.primary_prims.assign(std::size_t(job.width) * job.height, kInvalidPrim);
+    result.primary_hits.assign(std::size_t(job.width) * job.height, PrimitiveId{});
     const int tiles_x = (job.width + kTile - 1) / kTile;
     const int tiles_y = (job.height + kTile - 1) / kTile;
     const tools::PinholeCamera camera(job.view, float(job.width) / float(job.height));
@@ -228,6 +201,8 @@ RenderResult render(const RenderJob& job, const TraceBackend& backend, bool show
     result.primary_rays = primary;
     result.secondary_rays = secondary;
     if (job.kind == ImageKind::depth) normalize_depth(result.image);
+    if (job.kind == ImageKind::shaded && job.mode == ShadingMode::path)
+        tone_map(result.image, job.exposure);
     return result;
 }
 

@@ -91,4 +91,30 @@ Rgb background() {
     return {0.08f, 0.08f, 0.08f}; // dark, so that lit silhouettes stand out
 }
 
+std::uint64_t AoShader::trace(std::span<const PrimaryHit> hits, int sample, std::span<Rgb> sums) {
+    points_.clear();
+    first_ray_.clear();
+    rays_.resize(hits.size() * std::size_t(max_secondary_rays(lighting_)));
+    int count = 0;
+    for (const PrimaryHit& h : hits) {
+        points_.push_back(surface_at(meshes_[h.hit.geom], h.ray, h.hit, lighting_));
+        first_ray_.push_back(count);
+        count += secondary_rays(points_.back(), lighting_, pixel_seed(h.pixel, sample, 1),
+                                std::span(rays_).subspan(std::size_t(count)));
+    }
+    first_ray_.push_back(count);
+    if (count == 0) return 0;
+    occluded_.resize(std::size_t(count));
+    backend_.occluded(std::span(rays_).first(std::size_t(count)), occluded_);
+    for (std::size_t i = 0; i < hits.size(); ++i) {
+        const int first = first_ray_[i];
+        const Rgb c = shade(points_[i], lighting_,
+                            std::span<const std::uint8_t>(occluded_).subspan(
+                                std::size_t(first), std::size_t(first_ray_[i + 1] - first)));
+        Rgb& sum = sums[hits[i].local];
+        sum = {sum.r + c.r, sum.g + c.g, sum.b + c.b};
+    }
+    return std::uint64_t(count);
+}
+
 } // namespace kdpack::render

@@ -1,11 +1,15 @@
-// What a pixel shows: ambient occlusion plus one point light with a shadow ray, on a grey
-// diffuse material. Shading only reads primary hits and occlusion answers; it never traces.
+// The --mode ao shading: ambient occlusion plus one point light with a shadow ray, on a grey
+// diffuse material. The shading functions only read primary hits and occlusion answers;
+// AoShader traces a tile's secondary rays as one occlusion stream.
 #pragma once
 
 #include <cstdint>
 #include <span>
+#include <vector>
 
+#include "backend.hpp"
 #include "image.hpp"
+#include "integrator.hpp"
 #include "kdpack/ray.hpp"
 #include "kdpack/vec.hpp"
 #include "kdpack_tools/mesh_io.hpp"
@@ -48,7 +52,31 @@ inline int max_secondary_rays(const Lighting& lighting) {
 Rgb shade(const SurfacePoint& point, const Lighting& lighting,
           std::span<const std::uint8_t> occluded);
 
-/// What a primary ray that hits nothing sees (uniform: the AO sky is not drawn).
+/// What a primary ray that hits nothing sees (uniform: the AO sky and the path tracer's sky
+/// are not drawn).
 Rgb background();
+
+/// Shades a tile's primary hits with AO and the point light; one per thread (it keeps its
+/// buffers).
+class AoShader {
+  public:
+    /// `meshes[g]` is geometry g (the shading point is recomputed from its triangle).
+    AoShader(const Lighting& lighting, std::span<const tools::Mesh> meshes,
+             const TraceBackend& backend)
+        : lighting_(lighting), meshes_(meshes), backend_(backend) {}
+
+    /// Adds the shade of every hit in `hits` (sample `sample` of its pixel) to
+    /// sums[hit.local]. Returns the number of rays traced (shadow and AO).
+    std::uint64_t trace(std::span<const PrimaryHit> hits, int sample, std::span<Rgb> sums);
+
+  private:
+    const Lighting& lighting_;
+    std::span<const tools::Mesh> meshes_;
+    const TraceBackend& backend_;
+    std::vector<SurfacePoint> points_;
+    std::vector<int> first_ray_; // point i's rays: [first_ray_[i], first_ray_[i + 1])
+    std::vector<Ray> rays_;
+    std::vector<std::uint8_t> occluded_;
+};
 
 } // namespace kdpack::render
