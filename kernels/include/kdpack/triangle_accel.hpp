@@ -121,12 +121,18 @@ float normal_k(Point3 a, Point3 b, Point3 c);
 /// n_v * n_k on axes k+1 and k+2 (mod 3). Each component lies within 3 float roundings of the
 /// exact cross product's (docs/numerics.md, "Geometric normal").
 inline Vec3 geometric_normal(const PrecomputedTriangle& tri, float n_k) {
-    const std::uint32_t ku = next_axis(tri.k), kv = next_axis(ku);
-    Vec3 n;
-    n[static_cast<int>(tri.k)] = n_k;
-    n[static_cast<int>(ku)] = tri.n_u * n_k;
-    n[static_cast<int>(kv)] = tri.n_v * n_k;
-    return n;
+    // Chosen per component rather than stored through run-time indices: GCC put such stores
+    // on the stack and read the Vec3 back with one wider load, which the CPU cannot forward
+    // from several smaller stores (a stall at every hit).
+    const float n_u = tri.n_u * n_k, n_v = tri.n_v * n_k;
+    switch (tri.k) {
+    case 0:
+        return {n_k, n_u, n_v};
+    case 1:
+        return {n_v, n_k, n_u};
+    default:
+        return {n_u, n_v, n_k};
+    }
 }
 
 /// What precomputing a mesh did: triangles in, triangles kept, and the rejected ones by
