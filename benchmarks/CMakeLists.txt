@@ -31,6 +31,13 @@ if(TARGET kdpack_tools)
   target_link_libraries(kdpack-traversal-stats PRIVATE kdpack::bench_cases kdpack::tools
                         cxxopts::cxxopts kdpack_warnings)
 
+  # libkdpack-time-sampler.so: where the time goes without hardware counters (an LD_PRELOAD
+  # sampler of the interrupted instruction; benchmarks/time_profile.py reads its output).
+  if(CMAKE_SYSTEM_NAME STREQUAL "Linux" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+    add_library(kdpack-time-sampler SHARED time_sampler/time_sampler.cpp)
+    target_link_libraries(kdpack-time-sampler PRIVATE kdpack_warnings)
+  endif()
+
   # kdpack-views: grey PNGs of the camera table's views, to check the benchmark cameras by eye
   # (docs/scenes.md). Its command line is tested in tests/tools.
   add_executable(kdpack-views kdpack_views.cpp)

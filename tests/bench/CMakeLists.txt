@@ -74,3 +74,15 @@ if(TARGET kdpack-traversal-stats)
                       MATCH "kdpack-traversal-stats: .*abc.*failed to parse" LABELS "bench;fast"
                       COMMAND $<TARGET_FILE:kdpack-traversal-stats> --reps abc default)
 endif()
+# The time sampler preloaded into a traversal run: its samples must land in kdpack's
+# functions, as benchmarks/time_profile.py reads them.
+if(TARGET kdpack-time-sampler AND TARGET kdpack-traversal-stats)
+  find_package(Python3 COMPONENTS Interpreter REQUIRED)
+  add_test(NAME time_sampler_profile
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/time_sampler_test.sh
+                   $<TARGET_FILE:kdpack-time-sampler> $<TARGET_FILE:kdpack-traversal-stats>
+                   ${PROJECT_SOURCE_DIR}/benchmarks/time_profile.py ${Python3_EXECUTABLE}
+                   ${PROJECT_SOURCE_DIR}/tests/examples/data/blocks.obj
+                   ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(time_sampler_profile PROPERTIES LABELS "bench;fast" TIMEOUT 120)
+endif()
