@@ -10,7 +10,7 @@
       the disassembly of the sampled function whose demangled name contains NAME (the one
       with the most samples), each instruction with its share of the function's samples
 
-Needs binutils (nm, objdump). Samples outside the executable's functions (shared libraries)
+Needs binutils (nm, c++filt, objdump). Samples outside the executable's functions (shared libraries)
 are counted as one line.
 """
 import argparse
@@ -23,18 +23,20 @@ import sys
 
 def functions_of(binary):
     """[(start, end, mangled, demangled)] of the sized text symbols of `binary`, by address."""
-    def symbols(demangle):
-        args = ['nm', '--defined-only', '-S'] + (['-C'] if demangle else []) + [binary]
-        out = subprocess.run(args, capture_output=True, text=True, check=True).stdout
-        rows = []
-        for line in out.splitlines():
-            parts = line.split(' ', 3)
-            if len(parts) == 4 and parts[2] in 'tTwW':
-                start = int(parts[0], 16)
-                rows.append((start, start + int(parts[1], 16), parts[3]))
-        return sorted(rows)
-    mangled, demangled = symbols(False), symbols(True)
-    return [(a, e, m, d) for (a, e, m), (_, _, d) in zip(mangled, demangled)]
+    out = subprocess.run(['nm', '--defined-only', '-S', binary], capture_output=True, text=True,
+                         check=True).stdout
+    rows = []
+    for line in out.splitlines():
+        parts = line.split(' ', 3)
+        if len(parts) == 4 and parts[2] in 'tTwW':
+            start = int(parts[0], 16)
+            rows.append((start, start + int(parts[1], 16), parts[3]))
+    rows.sort()
+    # One c++filt over the same list keeps each demangled name with its own symbol (two
+    # separate nm runs would pair aliases at one address in different orders).
+    demangled = subprocess.run(['c++filt'], input='\n'.join(r[2] for r in rows),
+                               capture_output=True, text=True, check=True).stdout.splitlines()
+    return [(a, e, m, d) for (a, e, m), d in zip(rows, demangled)]
 
 
 def read_samples(path):
@@ -75,9 +77,18 @@ def cmd_functions(a):
         print(f'{100.0 * count / total:6.2f} % {count:8d}  {short(name)}')
 
 
+def without_clones(counts):
+    """Counts by name with the compiler's clone suffixes (" [clone .isra.0]") removed, so that
+    two compilers' builds of the same function compare."""
+    merged = collections.Counter()
+    for name, count in counts.items():
+        merged[re.sub(r' \[clone [^\]]*\]', '', name)] += count
+    return merged
+
+
 def cmd_diff(a):
-    ca, _ = per_function(a.binary_a, a.samples_a)
-    cb, _ = per_function(a.binary_b, a.samples_b)
+    ca = without_clones(per_function(a.binary_a, a.samples_a)[0])
+    cb = without_clones(per_function(a.binary_b, a.samples_b)[0])
     print(f'{sum(ca.values())} samples in A, {sum(cb.values())} in B')
     names = sorted(set(ca) | set(cb), key=lambda n: -abs(cb[n] - ca[n]))
     print(f'{"A":>8} {"B":>8} {"B - A":>8}  function')
