@@ -209,6 +209,36 @@ TEST(Workloads, ScaleHelpersAndBadInput) {
     EXPECT_THROW(ao_rays(g.grid.view(), g.primary, bad, 1e-3f, 1, 1), Error);
 }
 
+TEST(Workloads, SceneGeometriesTakeEachHitsTriangleFromTheGeometryItNames) {
+    const GridHits g;
+    // Geometry 0 is one triangle far away: the grid's hits must be read from geometry 1.
+    const std::vector<float> far_positions = {0, 50, 0, 1, 50, 0, 0, 50, 1};
+    const std::vector<std::uint32_t> far_indices = {0, 1, 2};
+    const std::vector<SceneGeometry> geometries = {{MeshView{far_positions, far_indices}},
+                                                   {g.grid.view()}};
+    std::vector<Hit> on_grid = g.hits;
+    for (Hit& h : on_grid)
+        h.geom = 1;
+    const SecondaryRays one = ao_rays(g.grid.view(), g.primary, g.hits, 1e-3f, 0.5f, 3);
+    const SecondaryRays two = ao_rays(geometries, g.primary, on_grid, 1e-3f, 0.5f, 3);
+    ASSERT_EQ(two.rays.size(), one.rays.size());
+    for (std::size_t i = 0; i < one.rays.size(); ++i) {
+        EXPECT_EQ(two.rays[i].origin, one.rays[i].origin);
+        EXPECT_EQ(two.rays[i].direction, one.rays[i].direction);
+    }
+    const Point3 light{4, 10, 4};
+    EXPECT_EQ(shadow_rays(geometries, g.primary, on_grid, light, 1e-3f).rays.size(), 180u);
+    // A grid triangle named as geometry 0's, or a geometry that is not there, is an error.
+    std::vector<Hit> wrong = on_grid;
+    const auto past_one = std::find_if(wrong.begin(), wrong.end(),
+                                       [](const Hit& h) { return h.valid() && h.prim > 0; });
+    ASSERT_NE(past_one, wrong.end());
+    past_one->geom = 0;
+    EXPECT_THROW(shadow_rays(geometries, g.primary, wrong, light, 1e-3f), Error);
+    past_one->geom = 2;
+    EXPECT_THROW(diffuse_rays(geometries, g.primary, wrong, 1e-3f, 3), Error);
+}
+
 TEST(Workloads, CosineDirectionIsUnitAndInTheHemisphereForAnyNormal) {
     Rng rng(9);
     for (int i = 0; i < 10000; ++i) {

@@ -10,6 +10,24 @@ namespace kdpack::tools {
 
 namespace {
 
+/// The mesh of each hit's triangle: one mesh for every hit, or the geometry hit.geom names.
+class HitMeshes {
+  public:
+    explicit HitMeshes(const MeshView& mesh) : one_(&mesh) {}
+    explicit HitMeshes(std::span<const SceneGeometry> geometries) : geometries_(geometries) {}
+
+    /// The mesh of `hit`'s triangle, or nullptr when no geometry or triangle has its ids.
+    const MeshView* of(const Hit& hit) const {
+        const MeshView* mesh = one_;
+        if (mesh == nullptr && hit.geom < geometries_.size()) mesh = &geometries_[hit.geom].mesh;
+        return mesh != nullptr && hit.prim < mesh->triangle_count() ? mesh : nullptr;
+    }
+
+  private:
+    const MeshView* one_ = nullptr;
+    std::span<const SceneGeometry> geometries_;
+};
+
 /// The hit point from the barycentrics (the same for every engine that reports the same hit)
 /// and the normal turned towards the side the ray came from.
 struct Surface {
@@ -25,11 +43,11 @@ Surface surface_at(const MeshView& mesh, const Ray& ray, const Hit& hit) {
     return {p, n};
 }
 
-void check_sizes(std::span<const Ray> primary, std::span<const Hit> hits, const MeshView& mesh) {
+void check_sizes(std::span<const Ray> primary, std::span<const Hit> hits, const HitMeshes& meshes) {
     if (primary.size() != hits.size())
         throw Error(ErrorCode::invalid_argument, "workloads: primary rays and hits differ in size");
     for (const Hit& h : hits)
-        if (h.valid() && h.prim >= mesh.triangle_count())
+        if (h.valid() && meshes.of(h) == nullptr)
             throw Error(ErrorCode::invalid_argument, "workloads: hit names a missing triangle");
 }
 
@@ -75,26 +93,29 @@ Vec3 cosine_direction(Vec3 n, float u1, float u2) {
     return r * std::cos(phi) * t + r * std::sin(phi) * s + z * n;
 }
 
-SecondaryRays shadow_rays(const MeshView& mesh, std::span<const Ray> primary,
+namespace {
+
+SecondaryRays shadow_rays(const HitMeshes& meshes, std::span<const Ray> primary,
                           std::span<const Hit> hits, Point3 light, float epsilon) {
-    check_sizes(primary, hits, mesh);
+    check_sizes(primary, hits, meshes);
     SecondaryRays out;
     for (std::size_t i = 0; i < hits.size(); ++i) {
         if (!hits[i].valid()) continue;
-        const Surface s = surface_at(mesh, primary[i], hits[i]);
+        const Surface s = surface_at(*meshes.of(hits[i]), primary[i], hits[i]);
         out.rays.push_back(Ray::segment(s.point + epsilon * s.normal, light));
         out.primary.push_back(static_cast<std::uint32_t>(i));
     }
     return out;
 }
 
-SecondaryRays ao_rays(const MeshView& mesh, std::span<const Ray> primary, std::span<const Hit> hits,
-                      float epsilon, float tmax, std::uint64_t seed, int per_hit) {
-    check_sizes(primary, hits, mesh);
+SecondaryRays ao_rays(const HitMeshes& meshes, std::span<const Ray> primary,
+                      std::span<const Hit> hits, float epsilon, float tmax, std::uint64_t seed,
+                      int per_hit) {
+    check_sizes(primary, hits, meshes);
     SecondaryRays out;
     for (std::size_t i = 0; i < hits.size(); ++i) {
         if (!hits[i].valid()) continue;
-        const Surface s = surface_at(mesh, primary[i], hits[i]);
+        const Surface s = surface_at(*meshes.of(hits[i]), primary[i], hits[i]);
         Rng rng = rng_for(seed, i);
         for (int k = 0; k < per_hit; ++k) {
             const float u1 = rng.uniform(), u2 = rng.uniform();
@@ -106,10 +127,38 @@ SecondaryRays ao_rays(const MeshView& mesh, std::span<const Ray> primary, std::s
     return out;
 }
 
+} // namespace
+
+SecondaryRays shadow_rays(const MeshView& mesh, std::span<const Ray> primary,
+                          std::span<const Hit> hits, Point3 light, float epsilon) {
+    return shadow_rays(HitMeshes(mesh), primary, hits, light, epsilon);
+}
+
+SecondaryRays shadow_rays(std::span<const SceneGeometry> geometries, std::span<const Ray> primary,
+                          std::span<const Hit> hits, Point3 light, float epsilon) {
+    return shadow_rays(HitMeshes(geometries), primary, hits, light, epsilon);
+}
+
+SecondaryRays ao_rays(const MeshView& mesh, std::span<const Ray> primary, std::span<const Hit> hits,
+                      float epsilon, float tmax, std::uint64_t seed, int per_hit) {
+    return ao_rays(HitMeshes(mesh), primary, hits, epsilon, tmax, seed, per_hit);
+}
+
+SecondaryRays ao_rays(std::span<const SceneGeometry> geometries, std::span<const Ray> primary,
+                      std::span<const Hit> hits, float epsilon, float tmax, std::uint64_t seed,
+                      int per_hit) {
+    return ao_rays(HitMeshes(geometries), primary, hits, epsilon, tmax, seed, per_hit);
+}
+
+// One unbounded cosine ray per hit: the AO generator's first ray, without its length.
 SecondaryRays diffuse_rays(const MeshView& mesh, std::span<const Ray> primary,
                            std::span<const Hit> hits, float epsilon, std::uint64_t seed) {
-    // One unbounded cosine ray per hit: the AO generator's first ray, without its length.
     return ao_rays(mesh, primary, hits, epsilon, kInfinity, seed, 1);
+}
+
+SecondaryRays diffuse_rays(std::span<const SceneGeometry> geometries, std::span<const Ray> primary,
+                           std::span<const Hit> hits, float epsilon, std::uint64_t seed) {
+    return ao_rays(geometries, primary, hits, epsilon, kInfinity, seed, 1);
 }
 
 } // namespace kdpack::tools

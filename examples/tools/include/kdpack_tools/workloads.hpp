@@ -18,6 +18,7 @@
 #include "kdpack/box.hpp"
 #include "kdpack/mesh.hpp"
 #include "kdpack/ray.hpp"
+#include "kdpack/scene.hpp"
 
 namespace kdpack::tools {
 
@@ -43,18 +44,30 @@ Vec3 unit_normal(const MeshView& mesh, std::uint32_t prim);
 /// (Malley's method: uniform on the disk, projected up).
 Vec3 cosine_direction(Vec3 n, float u1, float u2);
 
+// Each generator reads the hit triangles from one mesh (every hit is on `mesh`, hit.geom is not
+// read) or from the geometries of a scene (hits[i].prim is a triangle of
+// geometries[hits[i].geom].mesh, kdpack::Scene's and EmbreeScene's numbering). A valid hit that
+// names a missing geometry or triangle is an Error (invalid_argument).
+
 /// One segment per primary hit from the offset hit point to `light` (window [0, 1]), for
 /// any-hit queries. Primary rays with !hits[i].valid() spawn nothing.
 SecondaryRays shadow_rays(const MeshView& mesh, std::span<const Ray> primary,
+                          std::span<const Hit> hits, Point3 light, float epsilon);
+SecondaryRays shadow_rays(std::span<const SceneGeometry> geometries, std::span<const Ray> primary,
                           std::span<const Hit> hits, Point3 light, float epsilon);
 
 /// `per_hit` cosine-distributed rays per primary hit about the normal facing the primary ray,
 /// window [0, tmax], for any-hit queries.
 SecondaryRays ao_rays(const MeshView& mesh, std::span<const Ray> primary, std::span<const Hit> hits,
                       float epsilon, float tmax, std::uint64_t seed, int per_hit = 8);
+SecondaryRays ao_rays(std::span<const SceneGeometry> geometries, std::span<const Ray> primary,
+                      std::span<const Hit> hits, float epsilon, float tmax, std::uint64_t seed,
+                      int per_hit = 8);
 
 /// One cosine-distributed ray per primary hit, window [0, inf), for closest-hit queries.
 SecondaryRays diffuse_rays(const MeshView& mesh, std::span<const Ray> primary,
+                           std::span<const Hit> hits, float epsilon, std::uint64_t seed);
+SecondaryRays diffuse_rays(std::span<const SceneGeometry> geometries, std::span<const Ray> primary,
                            std::span<const Hit> hits, float epsilon, std::uint64_t seed);
 
 } // namespace kdpack::tools
