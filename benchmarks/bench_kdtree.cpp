@@ -112,16 +112,17 @@ struct TraceFixture {
         Options options;
         options.width = options.height = 256;
         if (const auto path = tools::shared_scene("conference.ply.gz"))
-            options.scene = path->string();
+            options.scenes = {path->string()};
         const tools::Progress silent(false);
         scene = setup_scene(options, silent);
+        const std::vector<SceneGeometry> geometries = scene.geometries();
         for (std::size_t i = 0; i < std::size(kTraversalCosts); ++i) {
             SceneOptions scene_options;
             scene_options.build.threads = 2;
             scene_options.build.traversal_cost = kTraversalCosts[i];
-            kdpack[i] = std::make_unique<Scene>(scene.mesh.view(), scene_options);
+            kdpack[i] = std::make_unique<Scene>(geometries, scene_options);
         }
-        embree.build_all(scene.mesh.view(), 1, silent);
+        embree.build_all(geometries, 1, silent);
         const PrimaryWorkload primary = primary_workload(scene, options);
         const std::vector<Hit> primary_hits =
             trace_reference_hits(embree, primary.workload.rays, 2, 256);

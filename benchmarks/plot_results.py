@@ -6,7 +6,8 @@
 For every report writes OUTDIR/bench-<scene>.png: Mrays/s (median, with the min-max spread as
 error bars) of every engine/mode, grouped by workload. With two or more reports it also writes
 OUTDIR/bench-ratios.png: kdpack's fastest mode divided by Embree's fastest mode, per workload
-and scene. --markdown FILE also writes the Markdown tables docs/benchmarks.md shows (throughput
+and scene (whole-call timings; the -kernel modes, hatched bars in the per-scene charts, are
+compared among themselves in the tables). --markdown FILE also writes the Markdown tables docs/benchmarks.md shows (throughput
 per mode and workload, agreement, builds), preceded, for two or more reports, by summary
 tables over all scenes. --update-doc FILE replaces the part of FILE between the BEGIN and END
 marker lines below with those tables, so docs/benchmarks.md is regenerated, never hand-edited.
@@ -91,6 +92,7 @@ def plot_report(report, out_path):
             lo.append(r["mrays_per_s"] - r.get("mrays_per_s_min", r["mrays_per_s"]))
             hi.append(r.get("mrays_per_s_max", r["mrays_per_s"]) - r["mrays_per_s"])
         ax.bar(xs, ys, width, yerr=[lo, hi], capsize=2, color=colour,
+               hatch="//" if mode.endswith("-kernel") else None,
                edgecolor="black", linewidth=0.3, label=f"{engine} {mode}")
     ax.set_xticks(range(len(names)))
     ax.set_xticklabels(names)
@@ -106,10 +108,17 @@ def plot_report(report, out_path):
     plt.close(fig)
 
 
-def best_mode(report, workload, engine):
-    """(Mrays/s, mode) of the engine's fastest mode on the workload, or (0, "")."""
+def timing(result):
+    """"call" (the whole call, what a user sees) or "kernel" (packets prepared beforehand);
+    reports from before the kernel timings hold calls only."""
+    return result.get("timing", "call")
+
+
+def best_mode(report, workload, engine, kind="call"):
+    """(Mrays/s, mode) of the engine's fastest mode of timing `kind` on the workload, or
+    (0, "")."""
     rows = [(r["mrays_per_s"], r["mode"]) for r in report["results"]
-            if r["workload"] == workload and r["engine"] == engine]
+            if r["workload"] == workload and r["engine"] == engine and timing(r) == kind]
     return max(rows) if rows else (0.0, "")
 
 
@@ -150,20 +159,28 @@ def summary(reports):
     """Tables over all reports: kdpack's best against Embree's best per workload, builds and
     memory, agreement (worst kdpack mode) with the modes that disagree."""
     names = all_workloads(reports)
-    lines = ["#### Throughput: best kdpack mode / best Embree mode (Mrays/s)\n",
-             "| scene | triangles | load | " + " | ".join(names) + " |",
-             "|---|---:|---:|" + "---|" * len(names)]
-    for report in reports:
-        cells = []
-        for w in names:
-            kd, kd_mode = best_mode(report, w, "kdpack")
-            em, em_mode = best_mode(report, w, "embree")
-            cells.append(f"{kd:.2f} / {em:.2f} = **{kd / em:.2f}x** ({kd_mode} / {em_mode})"
-                         if em > 0 else "")
-        scene = report["scene"]
-        lines.append(f"| {scene['name']} | {scene['triangles']:,} | "
-                     f"{report.get('load_average', 0):.1f} | " + " | ".join(cells) + " |")
-    lines.append("\nload: the 1-minute load average when the run started (2 cores).\n")
+    lines = []
+    titles = {"call": "best kdpack mode / best Embree mode",
+              "kernel": "best kdpack -kernel mode / best Embree -kernel mode (packets prepared "
+                        "before the timed runs)"}
+    for kind, title in titles.items():
+        if not any(timing(r) == kind for report in reports for r in report["results"]):
+            continue
+        lines += [f"#### Throughput: {title} (Mrays/s)\n",
+                  "| scene | triangles | load | " + " | ".join(names) + " |",
+                  "|---|---:|---:|" + "---|" * len(names)]
+        for report in reports:
+            cells = []
+            for w in names:
+                kd, kd_mode = best_mode(report, w, "kdpack", kind)
+                em, em_mode = best_mode(report, w, "embree", kind)
+                cells.append(f"{kd:.2f} / {em:.2f} = **{kd / em:.2f}x** ({kd_mode} / {em_mode})"
+                             if em > 0 else "")
+            scene = report["scene"]
+            lines.append(f"| {scene['name']} | {scene['triangles']:,} | "
+                         f"{report.get('load_average', 0):.1f} | " + " | ".join(cells) + " |")
+        lines.append("")
+    lines.append("load: the 1-minute load average when the run started (2 cores).\n")
     lines.append("#### Builds and memory\n")
     lines.append("| scene | kdpack 1 thread ms | kdpack 2 threads ms | Embree HIGH ms | "
                  "Embree MEDIUM ms | kdpack MB (B/tri) | Embree HIGH MB (B/tri) |")
@@ -264,7 +281,7 @@ def markdown(reports):
                 cells.append(f"{r['mrays_per_s']:.2f} ({r.get('ratio_to_embree_best', 0):.2f}x)")
             lines.append(f"| {engine} | {mode} | " + " | ".join(cells) + " |")
         lines.append("\nMrays/s, median of the repetitions (in brackets: / Embree's fastest mode "
-                     "on that workload).\n")
+                     "on that workload of the same timing: whole calls, or -kernel modes).\n")
         lines.append("| workload | rays | hit_mismatch | prim_mismatch | prim_ties | "
                      "max_rel_t_err |")
         lines.append("|---|---:|---:|---:|---:|---:|")

@@ -20,11 +20,12 @@ std::string config_name(tools::EmbreeQuality quality, tools::EmbreeFlags flags) 
 
 } // namespace
 
-void EmbreeEngine::build_all(const MeshView& mesh, int reps, const tools::Progress& progress) {
+void EmbreeEngine::build_all(std::span<const SceneGeometry> geometries, int reps,
+                             const tools::Progress& progress) {
     using tools::EmbreeFlags;
     using tools::EmbreeQuality;
     progress.step("embree: warm-up build");
-    tools::EmbreeScene(device_, mesh, EmbreeQuality::high, EmbreeFlags::fast);
+    tools::EmbreeScene(device_, geometries, EmbreeQuality::high, EmbreeFlags::fast);
 
     struct Config {
         EmbreeQuality quality;
@@ -44,7 +45,7 @@ void EmbreeEngine::build_all(const MeshView& mesh, int reps, const tools::Progre
         std::unique_ptr<tools::EmbreeScene> scene;
         for (int r = 0; r < reps; ++r) {
             scene.reset(); // free the previous build first: the monitor then sees one scene
-            scene = std::make_unique<tools::EmbreeScene>(device_, mesh, c.quality, c.flags);
+            scene = std::make_unique<tools::EmbreeScene>(device_, geometries, c.quality, c.flags);
             ms.push_back(scene->build_ms());
         }
         timing.samples = reps;

@@ -6,9 +6,10 @@
 #pragma once
 
 #include <memory>
+#include <span>
 #include <vector>
 
-#include "kdpack/mesh.hpp"
+#include "kdpack/scene.hpp"
 #include "kdpack_tools/embree_scene.hpp"
 #include "kdpack_tools/progress.hpp"
 #include "report.hpp"
@@ -27,9 +28,11 @@ class EmbreeEngine {
     std::vector<BuildTiming> builds; ///< every configuration built, in build order
     std::size_t traced = 0;          ///< index in `builds` of fast_high()'s configuration
 
-    /// Builds and times HIGH/FAST, MEDIUM/FAST, HIGH/ROBUST and MEDIUM/ROBUST. Throws
-    /// kdpack::Error if Embree reports an error.
-    void build_all(const MeshView& mesh, int reps, const tools::Progress& progress);
+    /// Builds and times HIGH/FAST, MEDIUM/FAST, HIGH/ROBUST and MEDIUM/ROBUST scenes of
+    /// `geometries` (geomID = index, as kdpack's geom_id). Throws kdpack::Error if Embree
+    /// reports an error.
+    void build_all(std::span<const SceneGeometry> geometries, int reps,
+                   const tools::Progress& progress);
 
   private:
     tools::EmbreeDevice device_;

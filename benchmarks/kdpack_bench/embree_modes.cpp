@@ -46,36 +46,47 @@ struct PacketCall<16> {
     static constexpr auto occluded = rtcOccluded16;
 };
 
+/// rtcIntersectW / rtcOccludedW on a packet slot. Each tile's loop gets its own copy, and so
+/// its own context (rtcInitIntersectContext once per tile, not per packet).
 template <int W>
-TraceMode packet_mode(const tools::EmbreeScene& embree, bool closest_hit, bool coherent,
-                      const std::string& suffix) {
+class PacketQuery {
+  public:
     using Call = PacketCall<W>;
     static_assert(sizeof(typename Call::RayHit) == sizeof(RayPacket<W>) + sizeof(HitPacket<W>),
                   "PacketSlot must have the RTCRayHitW layout");
     static_assert(offsetof(PacketSlot<W>, hits) == sizeof(RayPacket<W>));
     static_assert(alignof(typename Call::RayHit) <= alignof(PacketSlot<W>));
-    const RTCScene scene = embree.handle();
-    const std::string tag = coherent ? " coherent" : "";
-    if (closest_hit) {
-        return {"embree", "rtcIntersect" + std::to_string(W) + tag + suffix,
-                [scene, coherent](std::span<const Ray> rays, TraceResults& out, std::size_t b,
-                                  std::size_t e) {
-                    RTCIntersectContext ctx = context(coherent);
-                    trace_packets_closest<W>(rays, out, b, e, [&](PacketSlot<W>& slot) {
-                        Call::intersect(slot.valid, scene, &ctx,
-                                        reinterpret_cast<typename Call::RayHit*>(&slot.rays));
-                    });
-                }};
+
+    PacketQuery(RTCScene scene, bool closest_hit, bool coherent)
+        : scene_(scene), closest_hit_(closest_hit), context_(context(coherent)) {}
+    void operator()(PacketSlot<W>& slot) {
+        if (closest_hit_)
+            Call::intersect(slot.valid, scene_, &context_,
+                            reinterpret_cast<typename Call::RayHit*>(&slot.rays));
+        else
+            Call::occluded(slot.valid, scene_, &context_,
+                           reinterpret_cast<typename Call::RayOnly*>(&slot.rays));
     }
-    return {"embree", "rtcOccluded" + std::to_string(W) + tag + suffix,
-            [scene, coherent](std::span<const Ray> rays, TraceResults& out, std::size_t b,
-                              std::size_t e) {
-                RTCIntersectContext ctx = context(coherent);
-                trace_packets_any<W>(rays, out, b, e, [&](PacketSlot<W>& slot) {
-                    Call::occluded(slot.valid, scene, &ctx,
-                                   reinterpret_cast<typename Call::RayOnly*>(&slot.rays));
-                });
-            }};
+
+  private:
+    RTCScene scene_;
+    bool closest_hit_;
+    RTCIntersectContext context_;
+};
+
+/// "rtcIntersect16 coherent MEDIUM" and the like.
+template <int W>
+std::string packet_name(bool closest_hit, bool coherent, const std::string& suffix) {
+    return (closest_hit ? "rtcIntersect" : "rtcOccluded") + std::to_string(W) +
+           (coherent ? " coherent" : "") + suffix;
+}
+
+template <int W>
+TraceMode packet_mode(const tools::EmbreeScene& embree, bool closest_hit, bool coherent,
+                      const std::string& suffix) {
+    return gathered_packet_mode<W>("embree", packet_name<W>(closest_hit, coherent, suffix),
+                                   closest_hit,
+                                   PacketQuery<W>(embree.handle(), closest_hit, coherent));
 }
 
 // The adapter's stream calls take the whole tile, as kdpack's stream calls do, and convert it
@@ -130,6 +141,20 @@ TraceMode embree_packet16_mode(const tools::EmbreeScene& scene, bool closest_hit
                                const std::string& suffix) {
     return packet_mode<16>(scene, closest_hit, coherent, suffix);
 }
+
+template <int W>
+TraceMode embree_kernel_mode(const tools::EmbreeScene& scene, bool closest_hit, bool coherent,
+                             const PreparedPackets<W>& prepared) {
+    return prepared_packet_mode<W>("embree", packet_name<W>(closest_hit, coherent, ""), closest_hit,
+                                   prepared, PacketQuery<W>(scene.handle(), closest_hit, coherent));
+}
+
+template TraceMode embree_kernel_mode<4>(const tools::EmbreeScene&, bool, bool,
+                                         const PreparedPackets<4>&);
+template TraceMode embree_kernel_mode<8>(const tools::EmbreeScene&, bool, bool,
+                                         const PreparedPackets<8>&);
+template TraceMode embree_kernel_mode<16>(const tools::EmbreeScene&, bool, bool,
+                                          const PreparedPackets<16>&);
 
 std::vector<TraceMode> embree_modes(const tools::EmbreeScene& scene, bool closest_hit,
                                     bool coherent, const std::string& suffix) {

@@ -1,11 +1,13 @@
 // Embree 3's query modes over a built scene: rtcIntersect1/rtcOccluded1, the 4/8/16-ray
-// packet calls with valid masks, and the rtcIntersect1M/rtcOccluded1M stream call.
+// packet calls with valid masks (and their kernel variants), and the rtcIntersect1M/
+// rtcOccluded1M stream call.
 #pragma once
 
 #include <string>
 #include <vector>
 
 #include "kdpack_tools/embree_scene.hpp"
+#include "trace_loops.hpp"
 #include "trace_mode.hpp"
 
 namespace kdpack::bench {
@@ -24,5 +26,12 @@ TraceMode embree_single_mode(const tools::EmbreeScene& scene, bool closest_hit,
 /// The 16-wide packet mode only (for the scene variants that are not traced in every mode).
 TraceMode embree_packet16_mode(const tools::EmbreeScene& scene, bool closest_hit, bool coherent,
                                const std::string& suffix = "");
+
+/// rtcIntersectW-kernel / rtcOccludedW-kernel (W = 4, 8, 16): the packet mode on packets
+/// prepared from the workload's rays, exactly as kdpack_kernel_modes<W> runs kdpack's
+/// (trace_loops.hpp). `prepared` must outlive the mode.
+template <int W>
+TraceMode embree_kernel_mode(const tools::EmbreeScene& scene, bool closest_hit, bool coherent,
+                             const PreparedPackets<W>& prepared);
 
 } // namespace kdpack::bench

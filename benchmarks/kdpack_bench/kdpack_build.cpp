@@ -5,13 +5,13 @@
 
 namespace kdpack::bench {
 
-KdpackEngine build_kdpack(const MeshView& mesh, int trace_threads, int reps,
+KdpackEngine build_kdpack(std::span<const SceneGeometry> geometries, int trace_threads, int reps,
                           const tools::Progress& progress) {
     KdpackEngine engine;
     const auto build = [&](int threads) {
         SceneOptions options;
         options.build.threads = threads;
-        return std::make_unique<Scene>(mesh, options);
+        return std::make_unique<Scene>(geometries, options);
     };
     progress.step("kdpack: warm-up build");
     build(trace_threads);
@@ -44,7 +44,7 @@ KdpackEngine build_kdpack(const MeshView& mesh, int trace_threads, int reps,
     SceneOptions watertight;
     watertight.build.threads = trace_threads;
     watertight.watertight = true;
-    engine.watertight = std::make_unique<Scene>(mesh, watertight);
+    engine.watertight = std::make_unique<Scene>(geometries, watertight);
     return engine;
 }
 

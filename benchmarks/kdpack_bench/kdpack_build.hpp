@@ -5,9 +5,9 @@
 #pragma once
 
 #include <memory>
+#include <span>
 #include <vector>
 
-#include "kdpack/mesh.hpp"
 #include "kdpack/scene.hpp"
 #include "kdpack_tools/progress.hpp"
 #include "report.hpp"
@@ -23,8 +23,9 @@ struct KdpackEngine {
     std::size_t traced = 0;          ///< index in `builds` of `scene`'s build
 };
 
-/// kdpack builds of `mesh` with 1 and 2 threads; `trace_threads` selects the one kept.
-KdpackEngine build_kdpack(const MeshView& mesh, int trace_threads, int reps,
+/// kdpack builds of `geometries` (geom_id = index) with 1 and 2 threads; `trace_threads`
+/// selects the one kept.
+KdpackEngine build_kdpack(std::span<const SceneGeometry> geometries, int trace_threads, int reps,
                           const tools::Progress& progress);
 
 } // namespace kdpack::bench

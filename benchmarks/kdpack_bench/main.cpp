@@ -1,6 +1,7 @@
 // kdpack-bench: ray throughput of kdpack against Embree 3 on the same rays.
 //
-// Loads a scene (or makes the built-in procedural one), builds both engines, generates every
+// Loads a scene of one or several mesh files (or makes the built-in procedural one), builds
+// both engines on the same geometries in the same geom_id order, generates every
 // workload's rays once, and for each workload and engine/mode: traces all rays once and
 // compares the answers with Embree's watertight single-ray reference, then times the mode
 // (that first run is its warm-up). Tables go to stdout only after every workload has been
@@ -39,14 +40,17 @@ int run(const Options& options, const std::string& command) {
 
     const BenchScene scene = setup_scene(options, progress);
     report.scene = scene.name;
-    report.triangles = scene.mesh.triangle_count();
+    report.triangles = scene.triangle_count();
+    for (std::size_t g = 0; g < scene.meshes.size(); ++g)
+        report.geometries.push_back({scene.paths[g], scene.meshes[g].triangle_count(), 0});
     report.diagonal = scene.diagonal;
     report.view = scene.view_text;
 
+    const std::vector<SceneGeometry> geometries = scene.geometries();
     const KdpackEngine kdpack =
-        build_kdpack(scene.mesh.view(), options.threads, options.build_reps, progress);
+        build_kdpack(geometries, options.threads, options.build_reps, progress);
     EmbreeEngine embree;
-    embree.build_all(scene.mesh.view(), options.build_reps, progress);
+    embree.build_all(geometries, options.build_reps, progress);
     report.isa = std::string(isa_name(kdpack.scene->isa()));
     report.builds = kdpack.builds;
     report.kdpack_build = kdpack.traced;
@@ -64,9 +68,11 @@ int run(const Options& options, const std::string& command) {
     const std::vector<Hit> primary_full_hits = trace_reference_hits(
         embree, primary.workload.rays, options.threads, static_cast<std::size_t>(options.tile));
     const TraceResults primary_hits = TraceResults::from_hits(primary_full_hits);
+    for (const Hit& hit : primary_full_hits)
+        if (hit.valid()) ++report.geometries.at(hit.geom).primary_hits;
     if (!options.png.empty()) {
         write_preview_png(options.png, options.width, options.height, primary, primary_hits,
-                          scene.mesh);
+                          geometries);
         progress.step("wrote " + options.png);
     }
     for (const std::string& name : options.workloads) {

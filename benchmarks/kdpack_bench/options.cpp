@@ -26,8 +26,10 @@ std::optional<Options> parse_options(int argc, char** argv) {
                          "checking that both engines agree ray for ray.");
     // clang-format off
     cli.add_options()
-        ("scene", "mesh file (.ply/.obj/... optionally .gz); default: built-in procedural scene",
-         cxxopts::value(o.scene))
+        ("scene", "mesh file (.ply/.obj/... optionally .gz); repeat it for several geometries "
+                  "(geom_id in the order given; a comma also separates files); default: the "
+                  "built-in procedural scene",
+         cxxopts::value<std::vector<std::string>>())
         ("workload", "comma-separated subset of primary,shadow,ao,diffuse (default: all)",
          cxxopts::value<std::vector<std::string>>())
         ("camera", "eye, look-at point and vertical fov in degrees: ex,ey,ez,lx,ly,lz,fov "
@@ -73,8 +75,13 @@ std::optional<Options> parse_options(int argc, char** argv) {
     } else {
         o.workloads = all_workloads();
     }
-    require(parsed.count("scene") == 0 || !o.scene.empty(),
-            "--scene: empty path (leave it out for the built-in scene)");
+    if (parsed.count("scene") != 0) {
+        o.scenes = parsed["scene"].as<std::vector<std::string>>();
+        // cxxopts reads "--scene=" as no file at all rather than an empty one.
+        require(!o.scenes.empty() && std::none_of(o.scenes.begin(), o.scenes.end(),
+                                                  [](const std::string& s) { return s.empty(); }),
+                "--scene: empty path (leave it out for the built-in scene)");
+    }
     if (parsed.count("camera") != 0) o.camera = parsed["camera"].as<std::string>();
     require(std::isfinite(o.floor) && o.floor >= 0.0 && o.floor <= 1e30,
             "--floor must be a half-size in [0, 1e30]");

@@ -10,7 +10,8 @@ namespace kdpack::bench {
 /// Everything the command line can set. Defaults give the run `make bench` does: the
 /// built-in procedural scene, all workloads, 1024x1024 primary rays, 2 threads, 5 repetitions.
 struct Options {
-    std::string scene;                  ///< mesh file; empty = the built-in default scene
+    /// Mesh files, one geometry each (geom_id in this order); empty = the built-in scene.
+    std::vector<std::string> scenes;
     std::vector<std::string> workloads; ///< subset of primary, shadow, ao, diffuse (in order)
     std::optional<std::string> camera;  ///< "ex,ey,ez,lx,ly,lz,fov" overriding the view table
     /// Half-size of a square ground plane added under the scene (0 = none): a model on a huge
@@ -35,7 +36,7 @@ inline const std::vector<std::string>& all_workloads() {
 
 /// Parses argv. Returns nullopt after printing the help text (--help). Throws
 /// std::invalid_argument with a message naming the option for anything out of range, an
-/// empty --scene, or a --json or --png file that cannot be written.
+/// empty --scene (or an empty one of several), or a --json or --png file that cannot be written.
 std::optional<Options> parse_options(int argc, char** argv);
 
 } // namespace kdpack::bench

@@ -20,7 +20,7 @@ std::uint8_t to_byte(float v) {
 
 void write_preview_png(const std::string& path, int width, int height,
                        const PrimaryWorkload& primary, const TraceResults& hits,
-                       const tools::Mesh& mesh) {
+                       std::span<const SceneGeometry> geometries) {
     float near = kInfinity, far = 0.0f;
     for (std::size_t i = 0; i < hits.size(); ++i) {
         if (!hits.hit(i)) continue;
@@ -35,7 +35,7 @@ void write_preview_png(const std::string& path, int width, int height,
             px[0] = 40, px[1] = 44, px[2] = 56; // background
             continue;
         }
-        const Vec3 n = tools::unit_normal(mesh.view(), hits.prim[i]);
+        const Vec3 n = tools::unit_normal(geometries[hits.geom[i]].mesh, hits.prim[i]);
         const Vec3 d = normalize(primary.workload.rays[i].direction);
         const float facing = 0.35f + 0.65f * std::fabs(dot(n, d));
         const float depth = 1.0f - 0.6f * (hits.t[i] - near) / range;

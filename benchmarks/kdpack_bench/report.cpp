@@ -20,12 +20,13 @@ void print(std::ostream& out, const char* format, ...) {
     out << line;
 }
 
-/// Embree's fastest median on `workload` (0 when Embree was not run).
-double best_embree(const RunReport& report, const std::string& workload) {
+/// Embree's fastest median on `m`'s workload among the timings of m's kind (whole calls or
+/// kernels); 0 when there is none.
+double best_embree(const RunReport& report, const ModeTiming& m) {
     double best = 0.0;
-    for (const ModeTiming& m : report.results)
-        if (m.workload == workload && m.engine == "embree")
-            best = std::max(best, m.mrays_per_s.median);
+    for (const ModeTiming& e : report.results)
+        if (e.workload == m.workload && e.engine == "embree" && e.kernel == m.kernel)
+            best = std::max(best, e.mrays_per_s.median);
     return best;
 }
 
@@ -84,17 +85,23 @@ void print_tables(std::ostream& out, const RunReport& r) {
     print(out, "kdpack-bench  %s\n", r.command.c_str());
     print(out, "scene %s: %zu triangles, diagonal %.4g; view %s; %dx%d\n", r.scene.c_str(),
           r.triangles, r.diagonal, r.view.c_str(), r.width, r.height);
+    for (std::size_t g = 0; g < r.geometries.size(); ++g) {
+        const GeometryInfo& info = r.geometries[g];
+        print(out, "  geom_id %zu: %s, %zu triangles, %zu primary hits\n", g,
+              info.path.empty() ? "(built-in)" : info.path.c_str(), info.triangles,
+              info.primary_hits);
+    }
     print(out, "machine %s, %d tracing threads, kdpack ISA %s, %s, load average %.2f\n\n",
           r.machine.c_str(), r.threads, r.isa.c_str(), r.date.c_str(), r.load_average);
 
     print(out, "Agreement with Embree (t tolerance %.0e relative + %.3g absolute; limit %.3g %%)\n",
           r.tolerance_relative, r.tolerance_absolute, 100.0 * r.mismatch_limit);
-    print(out, "%-8s %-32s %10s %12s %13s %9s %13s %13s %10s  %s\n", "workload", "mode", "rays",
+    print(out, "%-8s %-40s %10s %12s %13s %9s %13s %13s %10s  %s\n", "workload", "mode", "rays",
           "hit_mismatch", "prim_mismatch", "prim_ties", "geom_mismatch", "max_rel_t_err",
           "max_ng_err", "status");
     for (const WorkloadAgreement& w : r.agreement) {
         for (const auto& [mode, a] : w.by_mode)
-            print(out, "%-8s %-32s %10zu %12zu %13zu %9zu %13zu %13.3g %10.3g  %s\n",
+            print(out, "%-8s %-40s %10zu %12zu %13zu %9zu %13zu %13.3g %10.3g  %s\n",
                   w.workload.c_str(), mode.c_str(), a.rays, a.hit_mismatch, a.prim_mismatch,
                   a.prim_ties, a.geom_mismatch, a.max_rel_t_err, a.max_ng_err,
                   a.passes(r.mismatch_limit) ? "ok" : "FAILED");
@@ -115,13 +122,15 @@ void print_tables(std::ostream& out, const RunReport& r) {
     out << '\n';
 
     print(out, "Throughput (Mrays/s: median [min-max]; x best = / Embree's fastest mode on the "
-               "workload, x 1 = / rtcIntersect1 or rtcOccluded1)\n");
-    print(out, "%-14s %-8s %-7s %-32s %9s %19s %7s %7s\n", "scene", "workload", "engine", "mode",
+               "workload of the same kind, x 1 = / rtcIntersect1 or rtcOccluded1; -kernel: "
+               "packets prepared before the timed runs, which time the packet copies and the "
+               "engine calls only)\n");
+    print(out, "%-14s %-8s %-7s %-33s %9s %19s %7s %7s\n", "scene", "workload", "engine", "mode",
           "Mrays/s", "spread", "x best", "x 1");
     for (const ModeTiming& m : r.results) {
-        const double best = best_embree(r, m.workload);
+        const double best = best_embree(r, m);
         const double single = embree_single(r, m.workload);
-        print(out, "%-14s %-8s %-7s %-32s %9.2f   [%6.2f - %6.2f] %7.2f %7.2f\n", r.scene.c_str(),
+        print(out, "%-14s %-8s %-7s %-33s %9.2f   [%6.2f - %6.2f] %7.2f %7.2f\n", r.scene.c_str(),
               m.workload.c_str(), m.engine.c_str(), m.mode.c_str(), m.mrays_per_s.median,
               m.mrays_per_s.min, m.mrays_per_s.max, ratio(m.mrays_per_s.median, best),
               ratio(m.mrays_per_s.median, single));
@@ -144,6 +153,16 @@ void write_json(std::ostream& out, const RunReport& r) {
     json.begin_object();
     json.member("name", r.scene);
     json.member("triangles", static_cast<std::uint64_t>(r.triangles));
+    json.key("geometries");
+    json.begin_array();
+    for (const GeometryInfo& info : r.geometries) {
+        json.begin_object();
+        json.member("path", info.path);
+        json.member("triangles", static_cast<std::uint64_t>(info.triangles));
+        json.member("primary_hits", static_cast<std::uint64_t>(info.primary_hits));
+        json.end_object();
+    }
+    json.end_array();
     json.member("diagonal", r.diagonal);
     json.member("view", r.view);
     json.member("width", r.width);
@@ -190,12 +209,12 @@ void write_json(std::ostream& out, const RunReport& r) {
         json.member("workload", m.workload);
         json.member("engine", m.engine);
         json.member("mode", m.mode);
+        json.member("timing", m.kernel ? "kernel" : "call");
         json.member("mrays_per_s", m.mrays_per_s.median);
         json.member("rays", static_cast<std::uint64_t>(m.rays));
         json.member("mrays_per_s_min", m.mrays_per_s.min);
         json.member("mrays_per_s_max", m.mrays_per_s.max);
-        json.member("ratio_to_embree_best",
-                    ratio(m.mrays_per_s.median, best_embree(r, m.workload)));
+        json.member("ratio_to_embree_best", ratio(m.mrays_per_s.median, best_embree(r, m)));
         json.member("ratio_to_embree_single",
                     ratio(m.mrays_per_s.median, embree_single(r, m.workload)));
         json.end_object();

@@ -19,6 +19,8 @@ struct ModeTiming {
     std::string mode;   ///< "single", "packet16", "rtcIntersect1", ...
     std::size_t rays = 0;
     Summary mrays_per_s;
+    /// Timed with packets prepared before the runs (TraceMode::kernel), not the whole call.
+    bool kernel = false;
 };
 
 /// One build configuration of one engine: wall time and memory.
@@ -39,9 +41,17 @@ struct WorkloadAgreement {
     std::vector<std::pair<std::string, Agreement>> by_mode; ///< "kdpack/single", "embree/..."
 };
 
+/// One geometry of the scene (geom_id = its index in RunReport::geometries).
+struct GeometryInfo {
+    std::string path; ///< its --scene file; "" for the built-in scene
+    std::size_t triangles = 0;
+    std::size_t primary_hits = 0; ///< primary rays whose reference hit is on this geometry
+};
+
 struct RunReport {
     std::string scene;
-    std::size_t triangles = 0;
+    std::size_t triangles = 0; ///< of all geometries
+    std::vector<GeometryInfo> geometries;
     double diagonal = 0.0;
     std::string view; ///< the camera used, as eye/look-at/fov text
     int width = 0, height = 0;

@@ -53,28 +53,50 @@ void add_floor(tools::Mesh& mesh, const Box3& bounds, Vec3 up, double half) {
 
 } // namespace
 
+std::vector<SceneGeometry> BenchScene::geometries() const {
+    std::vector<SceneGeometry> list;
+    for (const tools::Mesh& mesh : meshes)
+        list.push_back({mesh.view()});
+    return list;
+}
+
+std::size_t BenchScene::triangle_count() const {
+    std::size_t count = 0;
+    for (const tools::Mesh& mesh : meshes)
+        count += mesh.triangle_count();
+    return count;
+}
+
 BenchScene setup_scene(const Options& options, const tools::Progress& progress) {
     BenchScene scene;
     // A malformed --camera is reported before the (possibly slow) scene load.
     const std::optional<tools::View> override_view =
         options.camera ? std::optional(tools::parse_view(*options.camera)) : std::nullopt;
-    if (options.scene.empty()) {
+    if (options.scenes.empty()) {
         progress.step("scene: generating the built-in procedural scene");
-        scene.mesh = tools::default_scene();
-        scene.name = scene.mesh.name;
-    } else {
-        progress.step("scene: loading " + options.scene);
-        scene.mesh = tools::load_mesh(options.scene);
-        scene.name = file_stem(options.scene);
+        scene.meshes.push_back(tools::default_scene());
+        scene.paths.emplace_back();
+        scene.name = scene.meshes.back().name;
     }
-    progress.step("scene: " + tools::describe(scene.mesh));
-    scene.bounds = scene.mesh.bounds();
+    for (const std::string& path : options.scenes) {
+        progress.step("scene: loading " + path);
+        scene.meshes.push_back(tools::load_mesh(path));
+        scene.paths.push_back(path);
+        if (!scene.name.empty()) scene.name += '+';
+        scene.name += file_stem(path);
+    }
+    for (std::size_t g = 0; g < scene.meshes.size(); ++g) {
+        const std::string which =
+            scene.meshes.size() > 1 ? "geom_id " + std::to_string(g) + ": " : "";
+        progress.step("scene: " + which + tools::describe(scene.meshes[g]));
+        scene.bounds.extend(scene.meshes[g].bounds());
+    }
     const Vec3 d = scene.bounds.diagonal();
     scene.diagonal = std::sqrt(double(d.x) * d.x + double(d.y) * d.y + double(d.z) * d.z);
     scene.view = override_view ? *override_view : tools::view_for(scene.name, scene.bounds);
     scene.view_text = tools::describe(scene.view);
     if (options.floor > 0.0) {
-        add_floor(scene.mesh, scene.bounds, scene.view.up, options.floor);
+        add_floor(scene.meshes.back(), scene.bounds, scene.view.up, options.floor);
         scene.name += "+floor" + short_number(options.floor);
         progress.step("scene: added a floor of half-size " + short_number(options.floor));
     }

@@ -33,10 +33,11 @@ TraceResults trace_reference(const EmbreeEngine& embree, const Workload& workloa
 std::vector<Hit> trace_reference_hits(const EmbreeEngine& embree, std::span<const Ray> rays,
                                       int threads, std::size_t tile);
 
-/// Traces `workload` with every kdpack and Embree mode. Each mode's first run is compared
-/// with `reference` (and is the mode's warm-up); then options.reps timed runs follow. Appends
-/// the timings and the workload's agreement to `report`. `kdpack_watertight` is the scene of
-/// the *-watertight modes.
+/// Traces `workload` with every kdpack and Embree mode, then with the kernel variants of the
+/// packet and group modes (W = 4, 8, 16 in turn, both engines on the same prepared packets).
+/// Each mode's first run is compared with `reference` (and is the mode's warm-up); then
+/// options.reps timed runs follow. Appends the timings and the workload's agreement to
+/// `report`. `kdpack_watertight` is the scene of the *-watertight modes.
 void bench_workload(const Workload& workload, const TraceResults& reference, const Scene& kdpack,
                     const Scene& kdpack_watertight, const EmbreeEngine& embree,
                     const BenchSettings& settings, const tools::Progress& progress,

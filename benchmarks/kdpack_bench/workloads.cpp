@@ -39,18 +39,18 @@ PrimaryWorkload primary_workload(const BenchScene& scene, const Options& options
 
 Workload secondary_workload(const std::string& name, const BenchScene& scene,
                             const PrimaryWorkload& primary, std::span<const Hit> primary_hits) {
-    const MeshView mesh = scene.mesh.view();
+    const std::vector<SceneGeometry> geometries = scene.geometries();
     const std::span<const Ray> eye_rays = primary.workload.rays;
     const float epsilon = tools::offset_epsilon(scene.bounds);
     tools::SecondaryRays generated;
     if (name == "shadow") {
-        generated = tools::shadow_rays(mesh, eye_rays, primary_hits,
+        generated = tools::shadow_rays(geometries, eye_rays, primary_hits,
                                        tools::default_light(scene.bounds), epsilon);
     } else if (name == "ao") {
-        generated = tools::ao_rays(mesh, eye_rays, primary_hits, epsilon,
+        generated = tools::ao_rays(geometries, eye_rays, primary_hits, epsilon,
                                    tools::ao_distance(scene.bounds), kAoSeed, 8);
     } else if (name == "diffuse") {
-        generated = tools::diffuse_rays(mesh, eye_rays, primary_hits, epsilon, kDiffuseSeed);
+        generated = tools::diffuse_rays(geometries, eye_rays, primary_hits, epsilon, kDiffuseSeed);
     } else {
         throw std::invalid_argument("unknown secondary workload " + name);
     }

@@ -2,7 +2,8 @@
 # whole driver with a JSON shape check. Only when the driver is built (benchmarks + Embree).
 if(KDPACK_BUILD_BENCHMARKS AND KDPACK_WITH_EMBREE AND KDPACK_WITH_TOOLS)
   kdpack_add_test(bench_driver_test
-                  SOURCES agreement_test.cpp allocation_counter_test.cpp json_writer_test.cpp
+                  SOURCES agreement_test.cpp allocation_counter_test.cpp mode_agreement_test.cpp
+                          json_writer_test.cpp
                   LIBS kdpack_bench_driver LABELS "bench;fast")
 
   find_package(Python3 COMPONENTS Interpreter REQUIRED)
@@ -11,6 +12,13 @@ if(KDPACK_BUILD_BENCHMARKS AND KDPACK_WITH_EMBREE AND KDPACK_WITH_TOOLS)
                    $<TARGET_FILE:kdpack-bench> ${CMAKE_CURRENT_BINARY_DIR}/bench_smoke)
   set_tests_properties(bench_smoke PROPERTIES LABELS "bench" TIMEOUT 300 SKIP_RETURN_CODE 77
                        ENVIRONMENT "KDPACK_SCENES_DIR=${KDPACK_SCENES_DIR}")
+  # Two meshes as the geometries of one scene (the render tests' pair, in the repository).
+  add_test(NAME bench_two_geometries
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bench_smoke.py
+                   $<TARGET_FILE:kdpack-bench> ${CMAKE_CURRENT_BINARY_DIR}/bench_two_geometries
+                   ${PROJECT_SOURCE_DIR}/tests/examples/data/blocks.obj
+                   ${PROJECT_SOURCE_DIR}/tests/examples/data/pyramid.obj)
+  set_tests_properties(bench_two_geometries PROPERTIES LABELS "bench" TIMEOUT 300)
 
   # Output files that cannot be written and an empty --scene are errors (status 2) before the
   # scene is made; a file below a file cannot be created (ENOTDIR), whoever runs the test.

@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
 """Smoke run of kdpack-bench: a small image on a small scene, every workload, engine and mode,
-then checks the exit status, the PNG and the JSON report's shape (the fields docs/benchmarks.md lists).
+then checks the exit status, the PNG and the JSON report's shape (the fields docs/benchmarks.md
+lists), and that every -kernel mode gives exactly the answers of the mode it is the variant of.
 
     bench_smoke.py <kdpack-bench binary> <output dir>
+    bench_smoke.py <kdpack-bench binary> <output dir> MESH MESH...   (one geometry per mesh)
 """
 import json
 import os
@@ -11,8 +13,19 @@ import sys
 
 SKIP = 77  # ctest SKIP_RETURN_CODE
 
-KDPACK_MODES = ["single", "packet4", "packet8", "packet16", "stream"]
+KDPACK_MODES = ["single", "packet4", "packet8", "packet16", "stream", "group16"]
 WORKLOADS = ["primary", "shadow", "ao", "diffuse"]
+
+
+def kernel_pairs(workload):
+    """(engine, whole-call mode) of every mode that has a -kernel variant on the workload."""
+    closest = workload in ("primary", "diffuse")
+    coherent = " coherent" if workload == "primary" else ""
+    call = "rtcIntersect" if closest else "rtcOccluded"
+    pairs = [("kdpack", "group16")]
+    for w in (4, 8, 16):
+        pairs += [("kdpack", f"packet{w}"), ("embree", f"{call}{w}{coherent}")]
+    return pairs
 
 
 def fail(message):
@@ -64,6 +77,9 @@ def check_report(report):
         single = "rtcIntersect1" if w in ("primary", "diffuse") else "rtcOccluded1"
         if (w, "embree", single) not in seen:
             fail(f"no embree {single} result for {w}")
+        expected = "kernel" if r["mode"].endswith("-kernel") else "call"
+        if r.get("timing") != expected:
+            fail(f"result {r['engine']}/{r['mode']}: timing {r.get('timing')!r}")
     agreement = report.get("agreement")
     for w in WORKLOADS:
         a = agreement.get(w) if isinstance(agreement, dict) else None
@@ -73,23 +89,27 @@ def check_report(report):
             check_number(a, key, f"agreement.{w}", int)
         check_number(a, "max_rel_t_err", f"agreement.{w}")
         check_number(a, "max_ng_err", f"agreement.{w}")
+        # The kernel variant gives the engine the same packets: the same answers, so the very
+        # same agreement counts as the whole-call mode.
+        by_mode = a.get("by_mode", {})
+        for engine, mode in kernel_pairs(w):
+            if (w, engine, mode + "-kernel") not in seen:
+                fail(f"no {engine} {mode}-kernel result for {w}")
+            call = by_mode.get(f"{engine}/{mode}")
+            kernel = by_mode.get(f"{engine}/{mode}-kernel")
+            if call is None or kernel is None:
+                fail(f"agreement.{w}.by_mode lacks {engine}/{mode} or its -kernel variant")
+            if kernel != call:
+                fail(f"{w}: {engine}/{mode}-kernel agreement {kernel} differs from {call}")
 
 
-def main():
-    binary, out_dir = sys.argv[1], sys.argv[2]
-    scenes = os.environ.get("KDPACK_SCENES_DIR", "")
-    scene = os.path.join(scenes, "teapot.ply.gz")
-    if not os.path.exists(scene):
-        print(f"SKIP: {scene} not found (set KDPACK_SCENES_DIR to the shared meshes)")
-        sys.exit(SKIP)
+def run_bench(binary, out_dir, args):
+    """Runs kdpack-bench with `args` plus the small sizes; returns its JSON report."""
     os.makedirs(out_dir, exist_ok=True)
     json_path = os.path.join(out_dir, "smoke.json")
-    png_path = os.path.join(out_dir, "smoke.png")
-    for path in (json_path, png_path):
-        if os.path.exists(path):
-            os.remove(path)
-    cmd = [binary, "--scene", scene, "--width", "96", "--height", "64", "--reps", "1",
-           "--build-reps", "1", "--json", json_path, "--png", png_path]
+    if os.path.exists(json_path):
+        os.remove(json_path)
+    cmd = [binary] + args + ["--reps", "1", "--build-reps", "1", "--json", json_path]
     run = subprocess.run(cmd, capture_output=True, text=True, timeout=240)
     print(run.stdout)
     print(run.stderr, file=sys.stderr)
@@ -97,12 +117,55 @@ def main():
         fail(f"exit status {run.returncode}")
     if "agreement: PASSED" not in run.stdout:
         fail("stdout does not say the agreement passed")
-    with open(png_path, "rb") as f:
-        if f.read(8) != b"\x89PNG\r\n\x1a\n":
-            fail("--png did not write a PNG")
     with open(json_path, encoding="utf-8") as f:
         report = json.load(f)
     check_report(report)
+    return report
+
+
+def check_geometries(binary, out_dir, meshes):
+    """One geometry per mesh, in order: counts, paths, every geometry seen, agreement."""
+    report = run_bench(binary, out_dir, [a for m in meshes for a in ("--scene", m)] +
+                       ["--width", "64", "--height", "64"])
+    geometries = report["scene"].get("geometries")
+    if not isinstance(geometries, list) or len(geometries) != len(meshes):
+        fail(f"scene.geometries {geometries!r}, expected {len(meshes)} entries")
+    for g, mesh in zip(geometries, meshes):
+        if g.get("path") != mesh:
+            fail(f"geometry path {g.get('path')!r}, expected {mesh}")
+        check_number(g, "triangles", "geometry", int)
+        check_number(g, "primary_hits", "geometry", int)
+        if g["primary_hits"] <= 0:
+            fail(f"no primary ray hits {mesh}: the geom_id check sees nothing of it")
+    if sum(g["triangles"] for g in geometries) != report["scene"]["triangles"]:
+        fail("scene.triangles is not the sum over the geometries")
+    for w in WORKLOADS:
+        for mode, a in report["agreement"][w]["by_mode"].items():
+            if a["geom_mismatch"] != 0:
+                fail(f"{w}: {mode} has {a['geom_mismatch']} geom_id mismatches")
+    print(f"bench geometries: OK ({len(meshes)} geometries)")
+
+
+def main():
+    binary, out_dir = sys.argv[1], sys.argv[2]
+    if len(sys.argv) > 3:
+        check_geometries(binary, out_dir, sys.argv[3:])
+        return
+    scenes = os.environ.get("KDPACK_SCENES_DIR", "")
+    scene = os.path.join(scenes, "teapot.ply.gz")
+    if not os.path.exists(scene):
+        print(f"SKIP: {scene} not found (set KDPACK_SCENES_DIR to the shared meshes)")
+        sys.exit(SKIP)
+    png_path = os.path.join(out_dir, "smoke.png")
+    if os.path.exists(png_path):
+        os.remove(png_path)
+    report = run_bench(binary, out_dir, ["--scene", scene, "--width", "96", "--height", "64",
+                                         "--png", png_path])
+    with open(png_path, "rb") as f:
+        if f.read(8) != b"\x89PNG\r\n\x1a\n":
+            fail("--png did not write a PNG")
+    if len(report["scene"]["geometries"]) != 1 or report["scene"]["geometries"][0]["path"] != scene:
+        fail(f"scene.geometries {report['scene']['geometries']}")
     if report["scene"]["name"] != "teapot" or report["scene"]["triangles"] != 6320:
         fail(f"scene {report['scene']}")
     if report["agreement"]["primary"]["rays"] != 96 * 64:
