@@ -136,7 +136,9 @@ struct CopyPrepared {
 
 /// W rays at a time over [begin, end): `fill` makes each packet, query(PacketSlot<W>&) traces
 /// its active lanes, and the answers go to `*out` (not read back when `out` is null: the timed
-/// kernel runs). `query` is a per-tile copy, free to keep per-tile state (Embree's context).
+/// kernel runs; the engine calls are opaque to the compiler, Embree's shared library and
+/// kdpack's per-ISA tracer table, so answers nobody reads are still computed). `query` is a
+/// per-tile copy, free to keep per-tile state (Embree's context).
 template <int W, class Fill, class Query>
 void trace_packets(const Fill& fill, Query query, bool closest_hit, std::size_t begin,
                    std::size_t end, TraceResults* out) {
