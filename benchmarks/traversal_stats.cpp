@@ -2,8 +2,8 @@
 // (docs/traversal.md). For each scene it traces primary camera rays as single rays and as
 // 4-, 8- and 16-wide packets (2x2, 4x2, 4x4 pixel blocks) and as groups of four 16-wide
 // packets (8x8 pixel blocks, the group query) and prints
-//   - inner steps, leaves and triangle tests per ray and the average number of active lanes
-//     per visited node (the QueryContext's counters);
+//   - inner steps, leaves, triangle tests and frustum-culled triangles per ray and the average
+//     number of active lanes per visited node (the QueryContext's counters);
 //   - single-thread Mrays/s (per second of thread CPU time, median of --reps, uncounted) of
 //     single rays, packets, groups and the stream API, for primary rays and for one-bounce
 //     diffuse rays, whose packets mix direction signs (the sign-coherence measurement), in
@@ -187,9 +187,10 @@ void print_octants(const std::vector<Ray>& rays) {
 
 void print_stats_row(const char* mode, const TraversalStats& s, int w) {
     const double rays = static_cast<double>(s.rays);
-    std::printf("| %s | %.2f | %.2f | %.2f | %.2f | %.2f (%.0f %%) |\n", mode, s.inner_steps / rays,
-                s.leaves / rays, s.triangle_tests / rays, s.lane_triangle_tests / rays,
-                s.average_active_lanes(), 100.0 * s.average_active_lanes() / w);
+    std::printf("| %s | %.2f | %.2f | %.2f | %.2f | %.3f | %.2f (%.0f %%) |\n", mode,
+                s.inner_steps / rays, s.leaves / rays, s.triangle_tests / rays,
+                s.lane_triangle_tests / rays, s.culled_triangles / rays, s.average_active_lanes(),
+                100.0 * s.average_active_lanes() / w);
 }
 
 /// The query forms of the speed table (closest hit), each with the order of the primary rays
@@ -254,8 +255,8 @@ void run_scene(const std::string& arg, const Options& options) {
     }
 
     std::printf("| mode | inner steps / ray | leaves / ray | packet-triangle tests / ray "
-                "| lane-triangle tests / ray | active lanes per node |\n"
-                "|---|---|---|---|---|---|\n");
+                "| lane-triangle tests / ray | culled triangles / ray | active lanes per node |\n"
+                "|---|---|---|---|---|---|---|\n");
     TraversalStats single, s4, s8, s16, g16;
     cases::trace_single<false>(scene, primary_rays(view, options.size, 1), &single);
     cases::trace_packets<false, 4>(scene, primary[4], &s4);

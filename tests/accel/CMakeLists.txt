@@ -12,6 +12,8 @@ if(TARGET kdpack_tools)
                   LABELS "accel")
   kdpack_add_test(group_test SOURCES group_test.cpp LIBS kdpack::accel kdpack::tools
                   LABELS "accel")
+  kdpack_add_test(frustum_cull_test SOURCES frustum_cull_test.cpp LIBS kdpack::accel
+                  kdpack::tools LABELS "accel")
 endif()
 kdpack_add_test(scene_test SOURCES scene_test.cpp LIBS kdpack::accel
                 LABELS "accel;concurrency")

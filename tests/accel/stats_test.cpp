@@ -102,7 +102,7 @@ TEST(TraversalStats, APacketOfIdenticalRaysCountsOneRaysWalkPerRegisterPacket) {
 }
 
 // A coherent group of kGroupRays identical rays is one traversal of one ray's walk; traced
-// incoherently it is one traversal per register packet.
+// incoherently it is one traversal per register packet (which culls nothing).
 TEST(TraversalStats, ACoherentGroupIsOneTraversal) {
     for (Isa isa : runnable_isas()) {
         if (isa == Isa::scalar) continue; // the scalar fallback has no group traversal
@@ -129,6 +129,13 @@ TEST(TraversalStats, ACoherentGroupIsOneTraversal) {
             EXPECT_EQ(group.leaves, one.leaves) << isa_name(isa);
             EXPECT_EQ(group.rays, std::uint64_t{kGroupRays});
             EXPECT_EQ(group.active_lane_steps, kGroupRays * one.active_lane_steps);
+            // Identical rays share one origin: each triangle the ray tests is either culled by
+            // the group's (thin) frustum once or tested by every register packet.
+            EXPECT_LE(group.culled_triangles, one.triangle_tests) << isa_name(isa);
+            EXPECT_EQ(group.triangle_tests,
+                      register_packets * (one.triangle_tests - group.culled_triangles))
+                << isa_name(isa);
+            EXPECT_EQ(incoherent.culled_triangles, 0u) << isa_name(isa);
             EXPECT_EQ(incoherent.packets, register_packets) << isa_name(isa);
             EXPECT_EQ(incoherent.inner_steps, register_packets * one.inner_steps);
             for (std::size_t m = 0; m < packets.size(); ++m)

@@ -25,7 +25,10 @@ struct TraversalStats {
     std::uint64_t leaves = 0;              ///< leaves visited (empty ones included)
     std::uint64_t triangle_tests = 0;      ///< packet x triangle tests (one SIMD test each)
     std::uint64_t lane_triangle_tests = 0; ///< active lanes summed over those tests
-    std::uint64_t active_lane_steps = 0;   ///< active lanes summed over inner steps and leaves
+    /// Leaf triangles a group's frustum ruled out before any packet test (groups of rays with
+    /// one common origin; docs/traversal.md, "Frustum culling")
+    std::uint64_t culled_triangles = 0;
+    std::uint64_t active_lane_steps = 0; ///< active lanes summed over inner steps and leaves
 
     /// Mean active lanes per visited node (inner or leaf); 0 when nothing was visited.
     double average_active_lanes() const {
@@ -40,6 +43,7 @@ struct TraversalStats {
         leaves += o.leaves;
         triangle_tests += o.triangle_tests;
         lane_triangle_tests += o.lane_triangle_tests;
+        culled_triangles += o.culled_triangles;
         active_lane_steps += o.active_lane_steps;
         return *this;
     }

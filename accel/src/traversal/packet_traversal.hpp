@@ -60,6 +60,7 @@
 #include "simd/slab_kernels.hpp"
 #include "simd/triangle_kernels.hpp"
 #include "simd/triangle_watertight_kernels.hpp"
+#include "traversal/frustum_cull.hpp"
 
 namespace kdpack::simd {
 
@@ -191,6 +192,13 @@ void traverse_kd_packets(std::span<const KdNode> nodes, std::span<const Triangle
         for (int g = 0; g < G; ++g)
             sheared[g] = prepare_watertight(rays[g]);
 
+    // Groups with one common origin cull leaf triangles by their frustum (frustum_cull.hpp).
+    // The watertight test is not the projection test the cull bounds, so it culls nothing.
+    constexpr bool kCull = G > 1 && !kWatertight;
+    struct NoFrustum {};
+    std::conditional_t<kCull, GroupFrustum<Arch>, NoFrustum> frustum;
+    if constexpr (kCull) frustum = group_frustum(rays, G);
+
     struct Entry {
         F tnear[G], tfar[G], floor[G];
         std::uint32_t node;
@@ -274,6 +282,11 @@ void traverse_kd_packets(std::span<const KdNode> nodes, std::span<const Triangle
         for (std::uint32_t r = node.first_reference(); r < end; ++r) {
             const std::uint32_t index = references[r];
             const Triangle& triangle = triangles[index];
+            if constexpr (kCull)
+                if (frustum.valid && frustum_misses(frustum, triangle.terms)) {
+                    if constexpr (Count) ++counters.culled_triangles;
+                    continue;
+                }
             bool any_active = false;
             for (int g = 0; g < G; ++g) {
                 Mask<Arch> lanes = active[g];
