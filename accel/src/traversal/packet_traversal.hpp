@@ -29,7 +29,9 @@
 // and termination, so each lane's answer is the one its packet gets alone). G = 1 is the
 // packet traversal; the group queries and the streams use G = kGroupRays / width (64 rays:
 // an 8 x 8 pixel block of camera rays), which shares a step's node load, branches and stack
-// walk among 64 rays (docs/traversal.md, "Group traversal").
+// walk among 64 rays (docs/traversal.md, "Group traversal"). A group whose lanes share one
+// origin skips, in leaves where several of its packets have lanes, the triangles its frustum
+// rules out for every ray (frustum_cull.hpp).
 //
 // Leaves run the projection test (intersect_triangle) on the referenced KdTree::triangles()
 // or, in the watertight mode, the watertight test (intersect_watertight_triangle) on
@@ -279,11 +281,20 @@ void traverse_kd_packets(std::span<const KdNode> nodes, std::span<const Triangle
     const auto visit_leaf = [&](const KdNode& node) __attribute__((always_inline)) {
         count_visit(counters.leaves);
         const std::uint32_t end = node.first_reference() + node.reference_count();
+        // The cull costs about two packet tests: worth it only where it can save more, when
+        // at least two packets have lanes in this cell.
+        bool cull = false;
+        if constexpr (kCull) {
+            int packets = 0;
+            for (int g = 0; g < G; ++g)
+                packets += xsimd::any(active[g]) ? 1 : 0;
+            cull = frustum.valid && packets >= 2;
+        }
         for (std::uint32_t r = node.first_reference(); r < end; ++r) {
             const std::uint32_t index = references[r];
             const Triangle& triangle = triangles[index];
             if constexpr (kCull)
-                if (frustum.valid && frustum_misses(frustum, triangle.terms)) {
+                if (cull && frustum_misses(frustum, triangle.terms)) {
                     if constexpr (Count) ++counters.culled_triangles;
                     continue;
                 }
