@@ -29,7 +29,9 @@
 // and termination, so each lane's answer is the one its packet gets alone). G = 1 is the
 // packet traversal; the group queries and the streams use G = kGroupRays / width (64 rays:
 // an 8 x 8 pixel block of camera rays), which shares a step's node load, branches and stack
-// walk among 64 rays (docs/traversal.md, "Group traversal").
+// walk among 64 rays (docs/traversal.md, "Group traversal"). A group whose lanes share one
+// origin skips, in leaves where several of its packets have lanes, the triangles its frustum
+// rules out for every ray (frustum_cull.hpp).
 //
 // Leaves run the projection test (intersect_triangle) on the referenced KdTree::triangles()
 // or, in the watertight mode, the watertight test (intersect_watertight_triangle) on
@@ -60,6 +62,7 @@
 #include "simd/slab_kernels.hpp"
 #include "simd/triangle_kernels.hpp"
 #include "simd/triangle_watertight_kernels.hpp"
+#include "traversal/frustum_cull.hpp"
 
 namespace kdpack::simd {
 
@@ -191,6 +194,13 @@ void traverse_kd_packets(std::span<const KdNode> nodes, std::span<const Triangle
         for (int g = 0; g < G; ++g)
             sheared[g] = prepare_watertight(rays[g]);
 
+    // Groups with one common origin cull leaf triangles by their frustum (frustum_cull.hpp).
+    // The watertight test is not the projection test the cull bounds, so it culls nothing.
+    constexpr bool kCull = G > 1 && !kWatertight;
+    struct NoFrustum {};
+    std::conditional_t<kCull, GroupFrustum<Arch>, NoFrustum> frustum;
+    if constexpr (kCull) frustum = group_frustum(rays, G);
+
     struct Entry {
         F tnear[G], tfar[G], floor[G];
         std::uint32_t node;
@@ -271,9 +281,23 @@ void traverse_kd_packets(std::span<const KdNode> nodes, std::span<const Triangle
     const auto visit_leaf = [&](const KdNode& node) __attribute__((always_inline)) {
         count_visit(counters.leaves);
         const std::uint32_t end = node.first_reference() + node.reference_count();
+        // The cull costs about two packet tests: worth it only where it can save more, when
+        // at least two packets have lanes in this cell.
+        bool cull = false;
+        if constexpr (kCull) {
+            int packets = 0;
+            for (int g = 0; g < G; ++g)
+                packets += xsimd::any(active[g]) ? 1 : 0;
+            cull = frustum.valid && packets >= 2;
+        }
         for (std::uint32_t r = node.first_reference(); r < end; ++r) {
             const std::uint32_t index = references[r];
             const Triangle& triangle = triangles[index];
+            if constexpr (kCull)
+                if (cull && frustum_misses(frustum, triangle.terms)) {
+                    if constexpr (Count) ++counters.culled_triangles;
+                    continue;
+                }
             bool any_active = false;
             for (int g = 0; g < G; ++g) {
                 Mask<Arch> lanes = active[g];
