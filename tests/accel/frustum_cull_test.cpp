@@ -55,15 +55,19 @@ std::vector<Ray> edge_aimed_rays(const MeshView& mesh, Point3 eye, std::uint32_t
     return rays;
 }
 
+/// The counters of the group queries and of the same packets traced alone.
+struct Counted {
+    TraversalStats groups, packets;
+};
+
 /// Traces `rays` as groups of kGroupRays / W packets and as single packets; every lane must
-/// agree (closest hit: same t bit for bit and same hit, or a true tie; occlusion). Returns the
-/// group queries' counters.
+/// agree (closest hit: same t bit for bit and same hit, or a true tie; occlusion).
 template <int W>
-TraversalStats check_against_packets(const Scene& scene, const BruteForce& reference,
-                                     std::span<const Ray> rays, const std::string& label) {
+Counted check_against_packets(const Scene& scene, const BruteForce& reference,
+                              std::span<const Ray> rays, const std::string& label) {
     constexpr std::size_t kPackets = kGroupRays / W;
-    TraversalStats stats;
-    const QueryContext counting{&stats};
+    Counted counted;
+    const QueryContext counting{&counted.groups}, counting_packets{&counted.packets};
     std::size_t failures = 0, hits = 0;
     for (std::size_t base = 0; base + kGroupRays <= rays.size(); base += kGroupRays) {
         std::vector<RayPacket<W>> group(kPackets), occluded;
@@ -83,8 +87,8 @@ TraversalStats check_against_packets(const Scene& scene, const BruteForce& refer
             HitPacket<W> one_hits;
             clear_hits(one_hits);
             const std::span<const int, W> lanes(valid.data(), W);
-            scene.intersect<W>(one, one_hits, lanes);
-            scene.occluded<W>(one_occluded, lanes);
+            scene.intersect<W>(one, one_hits, lanes, counting_packets);
+            scene.occluded<W>(one_occluded, lanes, counting_packets);
             for (int i = 0; i < W; ++i) {
                 const Ray& ray = rays[base + m * W + static_cast<std::size_t>(i)];
                 const Hit got = hit_at(group[m], group_hits[m], i);
@@ -101,7 +105,7 @@ TraversalStats check_against_packets(const Scene& scene, const BruteForce& refer
     }
     EXPECT_EQ(failures, 0u) << label;
     EXPECT_GT(hits, rays.size() / 4) << label << ": the rays must mostly hit to test anything";
-    return stats;
+    return counted;
 }
 
 template <int W>
@@ -119,24 +123,26 @@ void check_scene(const TestMesh& mesh, bool expect_culls) {
         const std::vector<Ray> aimed = edge_aimed_rays(mesh.view(), eye, 7 + W);
         check_against_packets<W>(scene, reference, aimed, label);
         const std::vector<Ray> camera = test::camera_rays(eye, box.center(), 8, 8, 16);
-        const TraversalStats camera_stats =
+        const Counted camera_stats =
             check_against_packets<W>(scene, reference, camera, label + " camera");
-        // Camera tiles see a small part of the sphere: most leaf triangles a group visits lie
-        // outside its frustum, and each culled one saves a test per register packet. (The
+        // A camera tile's group culls the leaf triangles outside its frustum, so its rays test
+        // fewer triangles than the same rays do packet by packet, which cull nothing. (The
         // scalar ISA traces lane by lane and has no groups; far from the origin the margin
         // grows with the coordinates and the cull may give up.)
-        const std::uint64_t register_packets =
-            isa == Isa::scalar ? 0 : static_cast<std::uint64_t>(kGroupRays / isa_width(isa));
-        if (expect_culls && isa != Isa::scalar)
-            EXPECT_GT(camera_stats.culled_triangles * register_packets, camera_stats.triangle_tests)
+        EXPECT_EQ(camera_stats.packets.culled_triangles, 0u) << label;
+        if (expect_culls && isa != Isa::scalar) {
+            EXPECT_GT(camera_stats.groups.culled_triangles, 0u) << label;
+            EXPECT_LT(camera_stats.groups.lane_triangle_tests,
+                      camera_stats.packets.lane_triangle_tests)
                 << label;
+        }
         // Rays from many origins form no frustum: nothing is culled.
         std::vector<Ray> scattered = camera;
         for (std::size_t i = 0; i < scattered.size(); ++i)
             scattered[i].origin = scattered[i].origin + Vec3{0, 0, 1e-3f * radius * (i % 5)};
-        const TraversalStats scattered_stats =
+        const Counted scattered_stats =
             check_against_packets<W>(scene, reference, scattered, label + " scattered");
-        EXPECT_EQ(scattered_stats.culled_triangles, 0u) << label;
+        EXPECT_EQ(scattered_stats.groups.culled_triangles, 0u) << label;
     }
 }
 
