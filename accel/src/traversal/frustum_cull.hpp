@@ -45,9 +45,11 @@ struct GroupFrustum {
 inline constexpr float kFrustumMargin = 64.0f * FLT_EPSILON;
 
 /// The frustum of the active lanes of `count` register packets that share one direction octant
-/// (the group traversal's precondition), or an invalid one.
+/// (the group traversal's precondition), or an invalid one. Inlined: the traversal functions
+/// it is part of make no out-of-line calls (the vectorization guard checks that).
 template <class Arch>
-GroupFrustum<Arch> group_frustum(const RayPacket<Arch>* rays, int count) {
+[[gnu::always_inline]] inline GroupFrustum<Arch> group_frustum(const RayPacket<Arch>* rays,
+                                                               int count) {
     using F = Floats<Arch>;
     constexpr int W = kWidthOf<Arch>;
     GroupFrustum<Arch> frustum;
