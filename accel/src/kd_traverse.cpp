@@ -26,7 +26,10 @@
 // Any-hit returns at the first hit. A closest hit carries the tree's triangle index, turned
 // into the caller's prim, geom and Ng once at the end (KdTree::identify). In a masked tree
 // (KdTree::masked, another template parameter) a triangle whose geometry mask shares no bit
-// with the ray's is skipped before its test.
+// with the ray's is skipped before its test. In a tree with spheres (KdTree::has_spheres, a third
+// parameter) a reference at or above kSphereReference is a sphere, tested with the scalar
+// surface test (first_surface_hit, kdpack/sphere.hpp); a tree of triangles only compiles to
+// loops without that compare.
 #include <algorithm>
 #include <cmath>
 
@@ -64,10 +67,10 @@ bool traceable(const Ray& ray) {
 
 } // namespace
 
-template <bool AnyHit, bool Count, bool Watertight, bool Masked>
+template <bool AnyHit, bool Count, bool Watertight, bool Masked, bool Spheres>
 bool KdTree::traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const {
     // Rays are counted as the packet traversal counts its lanes: after the zero directions.
-    if (triangles_.empty() || ray.direction == Vec3{}) return false;
+    if (empty() || ray.direction == Vec3{}) return false;
     if constexpr (Count) ++stats->rays;
     if (!traceable(ray)) return false;
     // The ray in the watertight test's form, prepared once (unused by the projection test).
@@ -163,6 +166,21 @@ bool KdTree::traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const {
         const std::uint32_t end = node.first_reference() + node.reference_count();
         for (std::uint32_t r = node.first_reference(); r < end; ++r) {
             const std::uint32_t t = references_[r];
+            if constexpr (Spheres)
+                if (t >= kSphereReference) {
+                    const KdSphere& sphere = spheres_[t - kSphereReference];
+                    if constexpr (Masked)
+                        if ((ray.mask & sphere.mask) == 0) continue;
+                    if constexpr (Count) ++counted.triangle_tests;
+                    const float t_sphere = first_surface_hit(sphere.sphere, ray);
+                    if (!(t_sphere < hit.t)) continue;
+                    if constexpr (AnyHit) return true;
+                    hit.t = t_sphere;
+                    hit.u = hit.v = 0.0f;
+                    hit.prim = t;
+                    found = true;
+                    continue;
+                }
             if constexpr (Masked)
                 if ((ray.mask & triangle_masks_[t]) == 0) continue;
             bool any;
@@ -193,9 +211,9 @@ bool KdTree::traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const {
 
 namespace {
 
-/// The caller's record of a traversal's closest hit on tree triangle closest.prim.
-Hit final_hit(const KdTree& tree, const Hit& closest) {
-    const KdTree::Identity id = tree.identify(closest.prim);
+/// The caller's record of a traversal's closest hit on the primitive of reference closest.prim.
+Hit final_hit(const KdTree& tree, const Ray& ray, const Hit& closest) {
+    const KdTree::Identity id = tree.identify(closest.prim, ray.origin, ray.direction, closest.t);
     return {closest.t, closest.u, closest.v, id.prim, id.geom, id.Ng};
 }
 
@@ -204,7 +222,7 @@ Hit final_hit(const KdTree& tree, const Hit& closest) {
 bool KdTree::intersect(Ray& ray, Hit& hit) const {
     Hit closest;
     if (!traverse<false, false>(ray, closest, nullptr)) return false;
-    hit = final_hit(*this, closest);
+    hit = final_hit(*this, ray, closest);
     ray.tmax = closest.t;
     return true;
 }
@@ -217,7 +235,7 @@ bool KdTree::occluded(const Ray& ray) const {
 bool KdTree::intersect(Ray& ray, Hit& hit, TraversalStats& stats) const {
     Hit closest;
     if (!traverse<false, true>(ray, closest, &stats)) return false;
-    hit = final_hit(*this, closest);
+    hit = final_hit(*this, ray, closest);
     ray.tmax = closest.t;
     return true;
 }
