@@ -27,6 +27,7 @@ namespace {
 using test::all_answers;
 using test::Answers;
 using test::BruteForce;
+using test::Expected;
 using test::TestMesh;
 
 /// Embree's normal of triangle (a, b, c) as kdpack reconstructs it from the precomputed terms.
@@ -136,12 +137,7 @@ struct ThreeMeshes {
     }
 };
 
-/// What brute force over the geometries a ray's mask admits says about one ray.
-struct Expected {
-    Hit hit;
-    bool any = false;
-};
-
+/// Brute force over the geometries a ray's mask admits.
 std::vector<Expected> brute_force(const ThreeMeshes& scene, std::span<const Ray> rays,
                                   const std::vector<SceneGeometry>& geometries, bool masked) {
     std::vector<Expected> out(rays.size());
@@ -171,61 +167,26 @@ std::vector<Ray> test_rays(std::span<const std::uint32_t> ray_masks) {
     return rays;
 }
 
-/// Checks every answer against brute force: the same occlusion, hit or miss, t within the
-/// traversal tests' tolerance, and the same (geom, prim) or another triangle of an admitted
-/// geometry hit at that t; and the hit triangle's own normal. Returns the number of hits.
-std::size_t expect_brute_force(const ThreeMeshes& meshes, const std::vector<SceneGeometry>& list,
-                               bool masked, std::span<const Ray> rays,
-                               const std::vector<Expected>& expected, const Answers& answers,
-                               const std::string& label) {
-    std::size_t failures = 0, hits = 0;
-    for (std::size_t i = 0; i < rays.size(); ++i) {
-        const Hit& got = answers.hits[i];
-        const Hit& want = expected[i].hit;
-        bool ok = answers.occluded[i] == expected[i].any && got.valid() == want.valid();
-        if (ok && got.valid()) {
-            ++hits;
-            const float tol = 1e-5f * (std::fabs(want.t) + 1e-3f);
-            ok = std::fabs(got.t - want.t) <= tol && got.geom < list.size() &&
-                 (!masked || (rays[i].mask & list[got.geom].mask) != 0);
-            if (ok && (got.geom != want.geom || got.prim != want.prim)) {
-                const PrecomputedTriangle* own = meshes.brute[got.geom].find(got.prim);
-                Hit own_hit;
-                ok = own != nullptr && intersect(*own, rays[i], own_hit) &&
-                     std::fabs(own_hit.t - got.t) <= tol;
-            }
-            ok = ok && got.Ng == meshes.normal(got.geom, got.prim);
-        }
-        if (!ok && failures++ < 5)
-            ADD_FAILURE() << label << ", " << answers.form << ", ray " << i << ": got t=" << got.t
-                          << " geom=" << got.geom << " prim=" << got.prim << " Ng=(" << got.Ng.x
-                          << "," << got.Ng.y << "," << got.Ng.z
-                          << ") occluded=" << answers.occluded[i] << "; brute force t=" << want.t
-                          << " geom=" << want.geom << " prim=" << want.prim
-                          << " any=" << expected[i].any;
-    }
-    EXPECT_EQ(failures, 0u) << label << ", " << answers.form;
-    return hits;
-}
-
-/// Every ISA, both triangle tests: every query form against brute force.
+/// Every ISA, both triangle tests: every query form against brute force, a tie being another
+/// triangle of an admitted geometry hit at that t, and the hit triangle's own normal.
 void expect_all_forms(const ThreeMeshes& meshes, const std::vector<SceneGeometry>& list,
                       bool masked, std::span<const Ray> rays, const std::string& label) {
     const std::vector<Expected> expected = brute_force(meshes, rays, list, masked);
-    for (const Isa isa : test::runnable_isas()) {
-        for (const bool watertight : {false, true}) {
-            SceneOptions options;
-            options.isa = isa;
-            options.watertight = watertight;
-            const Scene scene(list, options);
-            const std::string where = label + ", " + std::string(isa_name(isa)) +
-                                      (watertight ? ", watertight" : ", projection");
-            for (const Answers& answers : all_answers(scene, rays))
-                EXPECT_GT(expect_brute_force(meshes, list, masked, rays, expected, answers, where),
-                          rays.size() / 8)
-                    << where << ", " << answers.form;
-        }
-    }
+    const auto hit_near = [&](const Ray& ray, const Hit& got, float tol) {
+        const PrecomputedTriangle* own = meshes.brute[got.geom].find(got.prim);
+        Hit own_hit;
+        return own != nullptr && intersect(*own, ray, own_hit) &&
+               std::fabs(own_hit.t - got.t) <= tol;
+    };
+    const auto normal_ok = [&](const Ray&, const Hit& got) {
+        return got.Ng == meshes.normal(got.geom, got.prim);
+    };
+    test::for_every_form(list, rays, label, [&](const Answers& answers, const std::string& where) {
+        EXPECT_GT(test::expect_brute_force(list, masked, rays, expected, answers, where, hit_near,
+                                           normal_ok),
+                  rays.size() / 8)
+            << where << ", " << answers.form;
+    });
 }
 
 TEST(SceneGeometries, EveryQueryReportsGeometryPrimitiveAndNormal) {

@@ -3,6 +3,7 @@
 // form, for tests that compare them with brute force or with each other.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -13,6 +14,7 @@
 #include "kdpack/query.hpp"
 #include "kdpack/ray.hpp"
 #include "kdpack/scene.hpp"
+#include "scene_test_support.hpp"
 
 namespace kdpack::test {
 
@@ -92,6 +94,66 @@ inline std::vector<Answers> all_answers(const Scene& scene, std::span<const Ray>
         stream.occluded.push_back(o != 0);
     out.push_back(stream);
     return out;
+}
+
+/// Calls check(answers, where) with every query form's answers on Scene(list) forced to each
+/// runnable ISA, with the projection and the watertight triangle test.
+template <class Check>
+void for_every_form(std::span<const SceneGeometry> list, std::span<const Ray> rays,
+                    const std::string& label, const Check& check) {
+    for (const Isa isa : runnable_isas()) {
+        for (const bool watertight : {false, true}) {
+            SceneOptions options;
+            options.isa = isa;
+            options.watertight = watertight;
+            const Scene scene(list, options);
+            const std::string where = label + ", " + std::string(isa_name(isa)) +
+                                      (watertight ? ", watertight" : ", projection");
+            for (const Answers& answers : all_answers(scene, rays))
+                check(answers, where);
+        }
+    }
+}
+
+/// What brute force says about one ray: its closest hit and whether anything is hit.
+struct Expected {
+    Hit hit;
+    bool any = false;
+};
+
+/// Checks one query form's answers against brute force: the same occlusion, hit or miss, t
+/// within the traversal tests' tolerance, a geometry the ray's mask admits (when `masked`),
+/// the same (geom, prim) or else one that hit_near(ray, got, tol) says is hit within tol of
+/// got.t (a tie), and normal_ok(ray, got). Returns the number of hits.
+template <class HitNear, class NormalOk>
+std::size_t expect_brute_force(std::span<const SceneGeometry> list, bool masked,
+                               std::span<const Ray> rays, std::span<const Expected> expected,
+                               const Answers& answers, const std::string& label,
+                               const HitNear& hit_near, const NormalOk& normal_ok) {
+    std::size_t failures = 0, hits = 0;
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+        const Hit& got = answers.hits[i];
+        const Hit& want = expected[i].hit;
+        bool ok = answers.occluded[i] == expected[i].any && got.valid() == want.valid();
+        if (ok && got.valid()) {
+            ++hits;
+            const float tol = 1e-5f * (std::fabs(want.t) + 1e-3f);
+            ok = std::fabs(got.t - want.t) <= tol && got.geom < list.size() &&
+                 (!masked || (rays[i].mask & list[got.geom].mask) != 0);
+            if (ok && (got.geom != want.geom || got.prim != want.prim))
+                ok = hit_near(rays[i], got, tol);
+            ok = ok && normal_ok(rays[i], got);
+        }
+        if (!ok && failures++ < 5)
+            ADD_FAILURE() << label << ", " << answers.form << ", ray " << i << ": got t=" << got.t
+                          << " geom=" << got.geom << " prim=" << got.prim << " Ng=(" << got.Ng.x
+                          << "," << got.Ng.y << "," << got.Ng.z
+                          << ") occluded=" << answers.occluded[i] << "; brute force t=" << want.t
+                          << " geom=" << want.geom << " prim=" << want.prim
+                          << " any=" << expected[i].any;
+    }
+    EXPECT_EQ(failures, 0u) << label << ", " << answers.form;
+    return hits;
 }
 
 } // namespace kdpack::test

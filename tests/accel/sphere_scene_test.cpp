@@ -29,6 +29,7 @@ namespace {
 using test::all_answers;
 using test::Answers;
 using test::BruteForce;
+using test::Expected;
 using test::TestMesh;
 
 /// `count` random spheres with centres in the unit cube and radii in [r0, r1].
@@ -70,11 +71,6 @@ struct Geometries {
 };
 
 /// Brute force over the primitives of every geometry a ray's mask admits.
-struct Expected {
-    Hit hit;
-    bool any = false;
-};
-
 std::vector<Expected> brute_force(const Geometries& scene, std::span<const Ray> rays,
                                   std::span<const SceneGeometry> list, bool masked) {
     std::vector<Expected> out(rays.size());
@@ -102,16 +98,14 @@ std::vector<Expected> brute_force(const Geometries& scene, std::span<const Ray> 
     return out;
 }
 
-/// Whether primitive (geom, prim) is hit by `ray` within `tol` of t: a tie with the expected
-/// primitive.
-bool hit_near(const Geometries& scene, std::uint32_t geom, std::uint32_t prim, const Ray& ray,
-              float t, float tol) {
-    if (scene.is_sphere_set(geom))
-        return prim < scene.spheres[geom].size() &&
-               std::fabs(first_surface_hit(scene.spheres[geom][prim], ray) - t) <= tol;
-    const PrecomputedTriangle* own = scene.brute[geom].find(prim);
+/// Whether `got`'s primitive is hit by `ray` within `tol` of got.t: a tie with the expected one.
+bool hit_near(const Geometries& scene, const Ray& ray, const Hit& got, float tol) {
+    if (scene.is_sphere_set(got.geom))
+        return got.prim < scene.spheres[got.geom].size() &&
+               std::fabs(first_surface_hit(scene.spheres[got.geom][got.prim], ray) - got.t) <= tol;
+    const PrecomputedTriangle* own = scene.brute[got.geom].find(got.prim);
     Hit own_hit;
-    return own != nullptr && intersect(*own, ray, own_hit) && std::fabs(own_hit.t - t) <= tol;
+    return own != nullptr && intersect(*own, ray, own_hit) && std::fabs(own_hit.t - got.t) <= tol;
 }
 
 /// Whether `got` reports the normal of its primitive: a triangle's as the geometry tests
@@ -131,37 +125,6 @@ bool normal_ok(const Geometries& scene, const Ray& ray, const Hit& got) {
     const float tol = 1e-5f * (length(offset) + length(step));
     return got.u == 0.0f && got.v == 0.0f && length(got.Ng - want) <= tol &&
            std::fabs(length(got.Ng) - s.radius) <= 1e-4f * s.radius + tol;
-}
-
-/// Checks one query form's answers against brute force; returns the number of hits.
-std::size_t expect_brute_force(const Geometries& scene, std::span<const SceneGeometry> list,
-                               bool masked, std::span<const Ray> rays,
-                               const std::vector<Expected>& expected, const Answers& answers,
-                               const std::string& label) {
-    std::size_t failures = 0, hits = 0;
-    for (std::size_t i = 0; i < rays.size(); ++i) {
-        const Hit& got = answers.hits[i];
-        const Hit& want = expected[i].hit;
-        bool ok = answers.occluded[i] == expected[i].any && got.valid() == want.valid();
-        if (ok && got.valid()) {
-            ++hits;
-            const float tol = 1e-5f * (std::fabs(want.t) + 1e-3f);
-            ok = std::fabs(got.t - want.t) <= tol && got.geom < list.size() &&
-                 (!masked || (rays[i].mask & list[got.geom].mask) != 0);
-            if (ok && (got.geom != want.geom || got.prim != want.prim))
-                ok = hit_near(scene, got.geom, got.prim, rays[i], got.t, tol);
-            ok = ok && normal_ok(scene, rays[i], got);
-        }
-        if (!ok && failures++ < 5)
-            ADD_FAILURE() << label << ", " << answers.form << ", ray " << i << ": got t=" << got.t
-                          << " geom=" << got.geom << " prim=" << got.prim << " Ng=(" << got.Ng.x
-                          << "," << got.Ng.y << "," << got.Ng.z
-                          << ") occluded=" << answers.occluded[i] << "; brute force t=" << want.t
-                          << " geom=" << want.geom << " prim=" << want.prim
-                          << " any=" << expected[i].any;
-    }
-    EXPECT_EQ(failures, 0u) << label << ", " << answers.form;
-    return hits;
 }
 
 /// Random rays from inside the unit cube (many start inside a sphere) and camera tiles, with
@@ -184,20 +147,16 @@ std::size_t expect_all_forms(const Geometries& scene, std::span<const SceneGeome
     std::size_t sphere_hits = 0;
     for (const Expected& e : expected)
         sphere_hits += e.hit.valid() && scene.is_sphere_set(e.hit.geom);
-    for (const Isa isa : test::runnable_isas()) {
-        for (const bool watertight : {false, true}) {
-            SceneOptions options;
-            options.isa = isa;
-            options.watertight = watertight;
-            const Scene built(list, options);
-            const std::string where = label + ", " + std::string(isa_name(isa)) +
-                                      (watertight ? ", watertight" : ", projection");
-            for (const Answers& answers : all_answers(built, rays))
-                EXPECT_GT(expect_brute_force(scene, list, masked, rays, expected, answers, where),
-                          rays.size() / 8)
-                    << where << ", " << answers.form;
-        }
-    }
+    const auto near = [&](const Ray& ray, const Hit& got, float tol) {
+        return hit_near(scene, ray, got, tol);
+    };
+    const auto normal = [&](const Ray& ray, const Hit& got) { return normal_ok(scene, ray, got); };
+    test::for_every_form(list, rays, label, [&](const Answers& answers, const std::string& where) {
+        EXPECT_GT(
+            test::expect_brute_force(list, masked, rays, expected, answers, where, near, normal),
+            rays.size() / 8)
+            << where << ", " << answers.form;
+    });
     return sphere_hits;
 }
 
