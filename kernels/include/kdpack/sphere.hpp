@@ -80,7 +80,8 @@ inline float first_surface_hit(const Sphere& sphere, const Ray& ray) {
     const Interval roots = sphere_roots(sphere, ray.origin, ray.direction);
     if (roots.empty()) return kInfinity;
     const float t = roots.enter >= ray.tmin ? roots.enter : roots.exit;
-    return t >= ray.tmin && t <= ray.tmax ? t : kInfinity;
+    if (!(t >= ray.tmin && t <= ray.tmax)) return kInfinity;
+    return t;
 }
 
 /// Unit outward normal at `p`, normalize(p - center). Meant for points on the surface (e.g.
