@@ -1,14 +1,10 @@
-# Examples of embedding kdpack: the README's minimal program, a scene of several geometries and
-# the kdpack-render renderer.
+# Examples of embedding kdpack: the README's minimal program and the kdpack-render renderer.
 # tools/ (the tools layer) is added by the top-level CMakeLists.txt: benchmarks and tests use
 # it without the examples.
 
 # minimal.cpp is also compiled and run by tests/examples, which checks what it prints.
 add_executable(kdpack-minimal minimal.cpp)
 target_link_libraries(kdpack-minimal PRIVATE kdpack::kdpack kdpack_warnings)
-# geometries.cpp: a mesh and a sphere set in one scene, geom_id and Ng (also run by tests).
-add_executable(kdpack-geometries geometries.cpp)
-target_link_libraries(kdpack-geometries PRIVATE kdpack::kdpack kdpack_warnings)
 
 # kdpack-render: path tracer (or AO) with a point light, kdpack or Embree backend, debug views,
 # PNG output.

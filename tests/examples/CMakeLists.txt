@@ -16,22 +16,6 @@ string(CONCAT minimal_expected
 set_tests_properties(example_minimal PROPERTIES LABELS "examples" TIMEOUT 30
                      PASS_REGULAR_EXPRESSION "^${minimal_expected}$")
 
-# The several-geometries example: geom_id, prim_id, t and Ng of a floor and two spheres, as
-# its comments derive them (floor triangle 1's Ng is (v2 - v0) x (v3 - v0) = (0, 0, 16)).
-if(NOT KDPACK_BUILD_EXAMPLES)
-  add_executable(kdpack-geometries ${PROJECT_SOURCE_DIR}/examples/geometries.cpp)
-  target_link_libraries(kdpack-geometries PRIVATE kdpack::kdpack kdpack_warnings)
-endif()
-add_test(NAME example_geometries COMMAND kdpack-geometries)
-string(CONCAT geometries_expected
-  "lane 0: geom 1 prim 0 at t = 2.000, Ng = \\(0.00, 0.00, 0.50\\)\n"
-  "lane 1: geom 1 prim 1 at t = 1.000, Ng = \\(0.00, 0.00, 1.00\\)\n"
-  "lane 2: geom 0 prim 1 at t = 3.000, Ng = \\(0.00, 0.00, 16.00\\)\n"
-  "lane 3: miss\n"
-  "ray: geom 1 prim 0 at t = 1.500, Ng = \\(-0.50, 0.00, 0.00\\)\n")
-set_tests_properties(example_geometries PROPERTIES LABELS "examples" TIMEOUT 30
-                     PASS_REGULAR_EXPRESSION "^${geometries_expected}$")
-
 # kdpack-render on a 28-triangle scene kept in the repository (floor, wall, two cubes), so
 # these run without the shared meshes. Each takes well under a second.
 if(KDPACK_BUILD_EXAMPLES AND KDPACK_WITH_TOOLS AND KDPACK_WITH_EMBREE)
