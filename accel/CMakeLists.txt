@@ -8,7 +8,6 @@ add_library(kdpack_accel STATIC
   src/kd_flatten.cpp
   src/kd_memory.cpp
   src/kd_traverse.cpp
-  src/kd_traverse_spheres.cpp
   src/kd_tree.cpp
   src/kd_tree_io.cpp
   src/scene.cpp
@@ -17,8 +16,7 @@ add_library(kdpack_accel STATIC
 
 # The single-ray traversal runs the scalar reference test inline (triangle_test.hpp): no
 # multiply-add contraction, so it rounds like the SIMD kernels whatever the global flags.
-set_property(SOURCE src/kd_traverse.cpp src/kd_traverse_spheres.cpp APPEND PROPERTY COMPILE_OPTIONS
-             -ffp-contract=off)
+set_property(SOURCE src/kd_traverse.cpp APPEND PROPERTY COMPILE_OPTIONS -ffp-contract=off)
 
 # The private headers, for the per-ISA traversal, the tests and in-tree tools that inspect
 # the tree (kdpack::internal); never installed.

@@ -242,8 +242,10 @@ class BinnedBuilder {
                        [&](std::size_t first, std::size_t last) {
                            for (std::size_t i = first; i < last; ++i) {
                                const auto [at_below, at_above] = straddling[i];
-                               const std::array<Box3, 2> boxes =
-                                   clip_primitive_to_children(input, below[at_below].tri, voxels);
+                               const std::uint32_t prim = input.mesh_tri[below[at_below].tri];
+                               const std::array<Box3, 2> boxes = clip_triangle_to_children(
+                                   input.mesh.corner(prim, 0), input.mesh.corner(prim, 1),
+                                   input.mesh.corner(prim, 2), voxels);
                                below[at_below].box = boxes[kBelowOnly];
                                refs[at_above].box = boxes[kAboveOnly];
                            }
@@ -262,11 +264,12 @@ class BinnedBuilder {
 
 /// The root's references: every triangle with its box.
 std::vector<KdReference> root_references(const KdBuildInput& input, bool parallel) {
-    std::vector<KdReference> refs(input.size());
+    std::vector<KdReference> refs(input.mesh_tri.size());
     for_each_chunk(refs.size(), parallel, [&](std::size_t first, std::size_t last) {
         for (std::size_t t = first; t < last; ++t) {
             refs[t].tri = static_cast<std::uint32_t>(t);
-            refs[t].box = primitive_box(input, refs[t].tri);
+            for (int c = 0; c < 3; ++c)
+                refs[t].box.extend(input.mesh.corner(input.mesh_tri[t], c));
         }
     });
     return refs;
@@ -282,7 +285,7 @@ int kd_depth_limit(std::size_t triangle_count, const KdBuildOptions& options) {
 
 KdBuildTree build_kd_tree(const KdBuildInput& input, const Box3& bounds,
                           const KdBuildOptions& options, std::size_t binned_min_references) {
-    const int depth_limit = kd_depth_limit(input.size(), options);
+    const int depth_limit = kd_depth_limit(input.mesh_tri.size(), options);
     const auto run = [&](bool parallel) {
         const KdBuildContext context{input, options, depth_limit, parallel};
         const BinnedBuilder builder(context, binned_min_references);

@@ -161,6 +161,10 @@ class Builder {
     static constexpr std::size_t kParallelMinTriangles = 4096;
     static constexpr int kParallelMaxDepth = 8;
 
+    Point3 corner(std::uint32_t tri, int c) const {
+        return input_.mesh.corner(input_.mesh_tri[tri], c);
+    }
+
     /// The cheapest split plane of the task's voxel, or axis = -1 when a leaf is cheaper or
     /// the depth limit is reached.
     Split find_split(const NodeTask& task) const {
@@ -280,8 +284,8 @@ class Builder {
                     kept[side[t]][k] += (task.flat[t] >> k & 1u) ? 1 : 2;
                 continue;
             }
-            const std::array<Box3, 2> boxes =
-                clip_primitive_to_children(input_, tri, {child[0].voxel, child[1].voxel});
+            const std::array<Box3, 2> boxes = clip_triangle_to_children(
+                corner(tri, 0), corner(tri, 1), corner(tri, 2), {child[0].voxel, child[1].voxel});
             for (int s = 0; s < 2; ++s) {
                 if (boxes[s].empty()) continue;
                 const auto local = static_cast<std::uint32_t>(child[s].tris.size());

@@ -21,7 +21,6 @@
 #include "kdpack/error.hpp"
 #include "kdpack/kd_build.hpp"
 #include "kdpack/mesh.hpp"
-#include "kdpack/sphere.hpp"
 #include "kdpack/triangle_accel.hpp"
 #include "kdpack/triangle_watertight.hpp"
 
@@ -45,32 +44,11 @@ struct KdBuildTree {
     std::deque<std::uint32_t> prims;
 };
 
-/// The input primitives of a build: i < mesh_tri.size() is the triangle with corners
-/// mesh.corner(mesh_tri[i], 0..2), and mesh_tri.size() + s the sphere of box sphere_boxes[s].
+/// The input triangles of a build: triangle i has corners mesh.corner(mesh_tri[i], 0..2).
 struct KdBuildInput {
     MeshView mesh;
     std::span<const std::uint32_t> mesh_tri;
-    std::span<const Box3> sphere_boxes = {};
-
-    std::size_t size() const { return mesh_tri.size() + sphere_boxes.size(); }
 };
-
-/// The bounding box of input primitive `prim`.
-Box3 primitive_box(const KdBuildInput& input, std::uint32_t prim);
-
-/// The boxes of the parts of input primitive `prim` in the two children of a split voxel: a
-/// triangle's by clip_triangle_to_children, a sphere's its box intersected with each child
-/// (conservative: a sphere never reaches beyond its box, but may miss a corner of it).
-std::array<Box3, 2> clip_primitive_to_children(const KdBuildInput& input, std::uint32_t prim,
-                                               const std::array<Box3, 2>& children);
-
-/// The box of `sphere`, centre -+ radius rounded outwards (computed in double).
-Box3 sphere_box(const Sphere& sphere);
-
-/// Whether a ray can hit `sphere`: a finite centre and a positive radius whose square and box
-/// stay finite (the test squares the radius; the traversal needs a finite box). KdTree::build
-/// leaves the others out, SceneOptions::strict rejects them.
-bool traceable_sphere(const Sphere& sphere);
 
 /// Throws kdpack::Error (invalid_argument) when an option is out of its documented range.
 void validate_build_options(const KdBuildOptions& options);
@@ -154,16 +132,15 @@ struct FlatTree {
     AlignedVector<std::uint32_t>& references;
 };
 
-/// Flattens `tree` (built over `tris` and then `spheres` spheres, inside `bounds`) into 8-byte
-/// nodes, with the children of every inner node as an adjacent pair in depth-first order;
-/// each referenced triangle once, in the order of its first reference; and each leaf's
-/// references, grouped by projection axis, then its spheres (kSphereReference + the sphere's
-/// index, input order). Fills the tree-shape fields of `report` (nodes, leaves, depths,
-/// references, SAH cost, bytes but the spheres'). Throws kdpack::Error (invalid_argument)
-/// when an index does not fit the node's 30-bit field.
+/// Flattens `tree` (built over `tris`, inside `bounds`) into 8-byte nodes, with the children of
+/// every inner node as an adjacent pair in depth-first order; each referenced triangle once,
+/// in the order of its first reference; and each leaf's references, grouped by projection
+/// axis. Fills the tree-shape fields of `report` (nodes, leaves, depths, references, SAH
+/// cost, bytes). Throws kdpack::Error (invalid_argument) when an index does not fit the
+/// node's 30-bit field.
 void flatten_kd_tree(const KdBuildTree& tree, std::span<const PrecomputedTriangle> tris,
-                     std::size_t spheres, const Box3& bounds, const KdBuildOptions& options,
-                     FlatTree& out, KdBuildReport& report);
+                     const Box3& bounds, const KdBuildOptions& options, FlatTree& out,
+                     KdBuildReport& report);
 
 /// The watertight mode's triangles: for every triangle of `triangles`, its vertices read from
 /// `mesh` and the plane of its precomputed terms, index for index, so that the leaves'

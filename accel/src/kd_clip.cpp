@@ -89,32 +89,6 @@ Box3 clip_triangle_to_box(Point3 a, Point3 b, Point3 c, const Box3& voxel) {
     return intersection(clipped, voxel);
 }
 
-Box3 primitive_box(const KdBuildInput& input, std::uint32_t prim) {
-    if (prim >= input.mesh_tri.size()) return input.sphere_boxes[prim - input.mesh_tri.size()];
-    Box3 box;
-    for (int c = 0; c < 3; ++c)
-        box.extend(input.mesh.corner(input.mesh_tri[prim], c));
-    return box;
-}
-
-std::array<Box3, 2> clip_primitive_to_children(const KdBuildInput& input, std::uint32_t prim,
-                                               const std::array<Box3, 2>& children) {
-    if (prim >= input.mesh_tri.size()) {
-        const Box3& box = input.sphere_boxes[prim - input.mesh_tri.size()];
-        return {intersection(box, children[0]), intersection(box, children[1])};
-    }
-    const std::uint32_t tri = input.mesh_tri[prim];
-    return clip_triangle_to_children(input.mesh.corner(tri, 0), input.mesh.corner(tri, 1),
-                                     input.mesh.corner(tri, 2), children);
-}
-
-Box3 sphere_box(const Sphere& sphere) {
-    const double r = sphere.radius;
-    const Vec3d c = widen(sphere.center);
-    return {{round_down(c.x - r), round_down(c.y - r), round_down(c.z - r)},
-            {round_up(c.x + r), round_up(c.y + r), round_up(c.z + r)}};
-}
-
 std::array<Box3, 2> clip_triangle_to_children(Point3 a, Point3 b, Point3 c,
                                               const std::array<Box3, 2>& children) {
     std::array<Box3, 2> boxes = {clip_triangle_to_box(a, b, c, children[0]),

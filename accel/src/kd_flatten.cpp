@@ -64,27 +64,20 @@ class Flattener {
     }
 
     /// The leaf's references, grouped by projection axis (k = 0, 1, 2; input order within a
-    /// group), so that a packet sees runs of one k, and then its spheres. A triangle
-    /// referenced for the first time gets the next slot of the triangle array: leaves that
-    /// are close in the tree use triangles that are close in memory. Spheres keep their input
-    /// order.
+    /// group), so that a packet sees runs of one k. A triangle referenced for the first time
+    /// gets the next slot of the triangle array: leaves that are close in the tree use
+    /// triangles that are close in memory.
     void add_references(const KdBuildNode& node) {
         for (std::uint32_t k = 0; k < 3; ++k)
             for (std::uint32_t i = 0; i < node.count; ++i) {
                 const std::uint32_t tri = tree_.prims[node.first + i];
-                if (tri >= tris_.size() || tris_[tri].k != k) continue;
+                if (tris_[tri].k != k) continue;
                 if (placed_[tri] == kUnplaced) {
                     placed_[tri] = static_cast<std::uint32_t>(out_.triangles.size());
                     out_.triangles.push_back({tris_[tri]});
                 }
                 out_.references.push_back(placed_[tri]);
             }
-        for (std::uint32_t i = 0; i < node.count; ++i) {
-            const std::uint32_t prim = tree_.prims[node.first + i];
-            if (prim >= tris_.size())
-                out_.references.push_back(kSphereReference +
-                                          (prim - static_cast<std::uint32_t>(tris_.size())));
-        }
     }
 
     const KdBuildTree& tree_;
@@ -101,8 +94,8 @@ class Flattener {
 } // namespace
 
 void flatten_kd_tree(const KdBuildTree& tree, std::span<const PrecomputedTriangle> tris,
-                     std::size_t spheres, const Box3& bounds, const KdBuildOptions& options,
-                     FlatTree& out, KdBuildReport& report) {
+                     const Box3& bounds, const KdBuildOptions& options, FlatTree& out,
+                     KdBuildReport& report) {
     out.nodes.clear();
     out.triangles.clear();
     out.references.clear();
@@ -115,7 +108,7 @@ void flatten_kd_tree(const KdBuildTree& tree, std::span<const PrecomputedTriangl
 
     report.nodes = out.nodes.size();
     report.avg_leaf_depth = flattener.depth_sum() / static_cast<double>(report.leaves);
-    const std::size_t kept = tris.size() + spheres;
+    const std::size_t kept = tris.size();
     const std::size_t full_leaves = report.leaves - report.empty_leaves;
     report.references_per_triangle =
         kept > 0 ? static_cast<double>(report.references) / static_cast<double>(kept) : 0.0;
@@ -145,7 +138,7 @@ void make_watertight_triangles(std::span<const KdTriangle> triangles, const Mesh
     }
     report.watertight_bytes = out.size() * sizeof(WatertightTriangle);
     report.bytes += report.watertight_bytes;
-    const std::size_t kept = report.triangles.kept + report.spheres.kept;
+    const std::size_t kept = report.triangles.kept;
     report.bytes_per_triangle =
         kept > 0 ? static_cast<double>(report.bytes) / static_cast<double>(kept) : 0.0;
 }

@@ -105,52 +105,32 @@ Precomputed precompute_in_parallel(const MeshView& mesh, int threads) {
 
 KdTree KdTree::build(const MeshView& mesh, const KdBuildOptions& options, bool watertight,
                      std::size_t binned_min_references) {
-    return build_primitives(mesh, {}, options, watertight, binned_min_references);
-}
-
-KdTree KdTree::build_primitives(const MeshView& mesh, AlignedVector<KdSphere> spheres,
-                                const KdBuildOptions& options, bool watertight,
-                                std::size_t binned_min_references) {
     const auto start = std::chrono::steady_clock::now();
     validate(options);
-    detail::require_build_memory(mesh.triangle_count() + spheres.size(), options);
+    detail::require_build_memory(mesh.triangle_count(), options);
     KdTree tree;
     const Precomputed precomputed = precompute_in_parallel(mesh, options.threads);
     const std::vector<PrecomputedTriangle>& tris = precomputed.tris;
     tree.report_.triangles = precomputed.counts;
     tree.bounds_ = precomputed.bounds;
-    std::vector<Box3> sphere_boxes;
-    sphere_boxes.reserve(spheres.size());
-    for (const KdSphere& s : spheres) {
-        sphere_boxes.push_back(detail::sphere_box(s.sphere));
-        tree.bounds_.extend(sphere_boxes.back());
-    }
-    const std::size_t primitives = tris.size() + spheres.size();
-    // Event codes keep a 30-bit local primitive index.
-    if (primitives > KdNode::kMaxField)
-        throw Error(ErrorCode::invalid_argument,
-                    "kd-tree: more than 2^30 - 1 valid triangles and spheres");
+    // Event codes keep a 30-bit local triangle index.
+    if (tris.size() > KdNode::kMaxField)
+        throw Error(ErrorCode::invalid_argument, "kd-tree: more than 2^30 - 1 valid triangles");
 
     std::vector<std::uint32_t> mesh_tri(tris.size());
     for (std::size_t i = 0; i < tris.size(); ++i)
         mesh_tri[i] = tris[i].prim;
-    tree.report_.max_depth_limit = detail::kd_depth_limit(primitives, options);
+    tree.report_.max_depth_limit = detail::kd_depth_limit(tris.size(), options);
 
     detail::KdBuildTree built;
-    if (primitives == 0) {
+    if (tris.empty()) {
         built.nodes.emplace_back(); // one empty leaf
     } else {
-        built = detail::build_kd_tree({mesh, mesh_tri, sphere_boxes}, tree.bounds_, options,
-                                      binned_min_references);
+        built =
+            detail::build_kd_tree({mesh, mesh_tri}, tree.bounds_, options, binned_min_references);
     }
     detail::FlatTree flat{tree.nodes_, tree.triangles_, tree.references_};
-    tree.report_.spheres.kept = spheres.size();
-    detail::flatten_kd_tree(built, tris, spheres.size(), tree.bounds_, options, flat, tree.report_);
-    tree.report_.sphere_bytes = spheres.size() * sizeof(KdSphere);
-    tree.report_.bytes += tree.report_.sphere_bytes;
-    tree.report_.bytes_per_triangle =
-        primitives > 0 ? double(tree.report_.bytes) / double(primitives) : 0.0;
-    tree.spheres_ = std::move(spheres);
+    detail::flatten_kd_tree(built, tris, tree.bounds_, options, flat, tree.report_);
     for (KdTriangle& t : tree.triangles_)
         t.n_k = normal_k(mesh.corner(t.terms.prim, 0), mesh.corner(t.terms.prim, 1),
                          mesh.corner(t.terms.prim, 2));
@@ -196,35 +176,6 @@ struct ConcatenatedMesh {
     MeshView view() const { return {positions, indices}; }
 };
 
-/// The traceable spheres of every geometry, in order, with their ids and masks; the others are
-/// counted in `report`. Throws kdpack::Error (invalid_argument) for a geometry with both a
-/// mesh and spheres.
-AlignedVector<KdSphere> gather_spheres(std::span<const SceneGeometry> geometries,
-                                       SphereReport& report) {
-    AlignedVector<KdSphere> out;
-    for (std::size_t g = 0; g < geometries.size(); ++g) {
-        const SceneGeometry& geometry = geometries[g];
-        if (geometry.spheres.empty()) continue;
-        if (!geometry.mesh.positions.empty() || !geometry.mesh.indices.empty())
-            throw Error(ErrorCode::invalid_argument,
-                        "geometry " + std::to_string(g) +
-                            ": has both a mesh and spheres (a geometry is one or the other)");
-        if (geometry.spheres.size() >= kInvalidPrim)
-            throw Error(ErrorCode::invalid_argument,
-                        "geometry " + std::to_string(g) + ": 2^32 - 1 spheres or more");
-        report.input += geometry.spheres.size();
-        for (std::size_t s = 0; s < geometry.spheres.size(); ++s) {
-            if (!detail::traceable_sphere(geometry.spheres[s])) {
-                ++report.invalid;
-                continue;
-            }
-            out.push_back({geometry.spheres[s], static_cast<std::uint32_t>(s),
-                           static_cast<std::uint32_t>(g), geometry.mask});
-        }
-    }
-    return out;
-}
-
 } // namespace
 
 KdTree KdTree::build(std::span<const SceneGeometry> geometries, const KdBuildOptions& options,
@@ -234,12 +185,9 @@ KdTree KdTree::build(std::span<const SceneGeometry> geometries, const KdBuildOpt
         validate(options);
         return {};
     }
-    SphereReport sphere_report;
-    AlignedVector<KdSphere> spheres = gather_spheres(geometries, sphere_report);
     KdTree tree;
     if (count == 1) {
-        tree = build_primitives(geometries[0].mesh, std::move(spheres), options, watertight,
-                                detail::kKdBinnedMinReferences);
+        tree = build(geometries[0].mesh, options, watertight);
     } else {
         // Checked one by one first, so that an error names the geometry.
         for (std::size_t g = 0; g < count; ++g) {
@@ -250,20 +198,17 @@ KdTree KdTree::build(std::span<const SceneGeometry> geometries, const KdBuildOpt
             }
         }
         const ConcatenatedMesh mesh(geometries);
-        tree = build_primitives(mesh.view(), std::move(spheres), options, watertight,
-                                detail::kKdBinnedMinReferences);
+        tree = build(mesh.view(), options, watertight);
     }
-    sphere_report.kept = tree.report_.spheres.kept;
-    tree.report_.spheres = sphere_report;
     tree.geometry_starts_.clear();
     std::uint32_t first = 0;
     for (const SceneGeometry& g : geometries) {
         tree.geometry_starts_.push_back(first);
         first += static_cast<std::uint32_t>(g.mesh.triangle_count());
     }
-    tree.masked_ = std::any_of(geometries.begin(), geometries.end(),
-                               [](const SceneGeometry& g) { return g.mask != 0xffffffffu; });
-    if (tree.masked_) {
+    const bool masked = std::any_of(geometries.begin(), geometries.end(),
+                                    [](const SceneGeometry& g) { return g.mask != 0xffffffffu; });
+    if (masked) {
         tree.triangle_masks_.reserve(tree.triangles_.size());
         for (const KdTriangle& t : tree.triangles_)
             tree.triangle_masks_.push_back(geometries[tree.geometry_of(t.terms.prim)].mask);
@@ -276,15 +221,8 @@ std::uint32_t KdTree::geometry_of(std::uint32_t prim) const {
     return static_cast<std::uint32_t>(after - geometry_starts_.begin() - 1);
 }
 
-KdTree::Identity KdTree::identify(std::uint32_t reference, Point3 origin, Vec3 direction,
-                                  float t_hit) const {
-    if (reference >= kSphereReference) {
-        const KdSphere& s = spheres_[reference - kSphereReference];
-        // Embree's sphere-point normal, from the offset to the centre so that a far origin
-        // does not round the point before the centre is subtracted.
-        return {s.prim, s.geom, (origin - s.sphere.center) + t_hit * direction};
-    }
-    const KdTriangle& t = triangles_[reference];
+KdTree::Identity KdTree::identify(std::uint32_t triangle) const {
+    const KdTriangle& t = triangles_[triangle];
     const std::uint32_t geom = geometry_starts_.size() == 1 ? 0 : geometry_of(t.terms.prim);
     return {t.terms.prim - geometry_starts_[geom], geom, geometric_normal(t.terms, t.n_k)};
 }
@@ -301,14 +239,6 @@ void rethrow_naming_geometry(const Error& error, std::size_t geometry) {
 // The pieces of the build that saved trees check a loaded tree against (kd_build_tree.hpp).
 void validate_build_options(const KdBuildOptions& options) {
     validate(options);
-}
-
-bool traceable_sphere(const Sphere& sphere) {
-    if (!is_finite(sphere.center) || !(sphere.radius > 0.0f) ||
-        !std::isfinite(sphere.radius * sphere.radius))
-        return false;
-    const Box3 box = sphere_box(sphere);
-    return is_finite(box.lo) && is_finite(box.hi);
 }
 
 float box_magnitude(const Box3& box) {

@@ -22,7 +22,6 @@
 #include "kdpack/query.hpp"
 #include "kdpack/ray.hpp"
 #include "kdpack/scene.hpp"
-#include "kdpack/sphere.hpp"
 #include "kdpack/triangle_accel.hpp"
 #include "kdpack/triangle_watertight.hpp"
 
@@ -54,20 +53,6 @@ struct alignas(16) KdTriangle {
 };
 static_assert(sizeof(KdTriangle) == 48 && alignof(KdTriangle) == 16);
 
-/// A reference at or above this value names a sphere: references()[r] - kSphereReference
-/// indexes spheres(). A leaf lists its spheres after its triangles (docs/data_layout.md).
-inline constexpr std::uint32_t kSphereReference = 0x80000000u;
-
-/// A sphere as the tree stores it: Embree's sphere-point layout (centre, radius) and what a
-/// hit on it reports. 32 bytes, 16-byte aligned.
-struct alignas(16) KdSphere {
-    Sphere sphere;
-    std::uint32_t prim = 0;           ///< its index in its geometry's sphere list
-    std::uint32_t geom = 0;           ///< its geometry's index
-    std::uint32_t mask = 0xffffffffu; ///< its geometry's mask
-};
-static_assert(sizeof(KdSphere) == 32 && alignof(KdSphere) == 16);
-
 namespace detail {
 struct KdTreeIo;
 
@@ -96,14 +81,11 @@ class KdTree {
     static KdTree build(const MeshView& mesh, const KdBuildOptions& options = {},
                         bool watertight = false,
                         std::size_t binned_min_references = detail::kKdBinnedMinReferences);
-    /// Builds one tree over the triangles and spheres of every geometry, in order (geometry
-    /// g's triangles follow those of geometries 0..g-1): build() on the concatenated mesh,
-    /// which is copied for the duration of the build when there are several, plus the spheres
-    /// (spheres()). Errors as build(), the mesh errors naming the geometry when there are
-    /// several, and invalid_argument for a geometry with both a mesh and spheres; an empty
-    /// list is an empty tree of no geometry. Spheres that cannot be hit (a NaN/Inf centre or
-    /// radius, a radius <= 0) are left out and counted in report().spheres. A geometry whose
-    /// mask is not all ones makes the tree masked().
+    /// Builds one tree over the triangles of every geometry, in order (geometry g's triangles
+    /// follow those of geometries 0..g-1): build() on the concatenated mesh, which is copied
+    /// for the duration of the build when there are several. Errors as build(), the mesh
+    /// errors naming the geometry when there are several; an empty list is an empty tree of
+    /// no geometry. A geometry whose mask is not all ones makes the tree masked().
     static KdTree build(std::span<const SceneGeometry> geometries,
                         const KdBuildOptions& options = {}, bool watertight = false);
 
@@ -138,37 +120,26 @@ class KdTree {
     /// The leaves' references into triangles(), leaf by leaf in node order; within a leaf
     /// grouped by projection axis k (k = 0, 1, 2), each group in input order.
     std::span<const std::uint32_t> references() const { return references_; }
-    /// The spheres, in geometry order (empty for a tree of triangles only).
-    std::span<const KdSphere> spheres() const { return spheres_; }
-    /// Whether some leaf references a sphere: then the traversals test references at or above
-    /// kSphereReference as spheres (a tree of triangles only runs loops without that test).
-    bool has_spheres() const { return !spheres_.empty(); }
-    /// Whether the tree holds no primitive at all (every ray misses).
-    bool empty() const { return triangles_.empty() && spheres_.empty(); }
     /// Whether queries use the watertight test (built with watertight = true).
     bool watertight() const { return watertight_; }
     /// Number of geometries the tree was built from (1 for build(mesh) and a loaded tree).
     std::size_t geometry_count() const { return geometry_starts_.size(); }
     /// Whether some geometry has a mask other than all ones: then the traversals skip, for a
-    /// ray of mask m, every triangle t with (m & triangle_masks()[t]) == 0 and every sphere s
-    /// with (m & spheres()[s].mask) == 0.
-    bool masked() const { return masked_; }
+    /// ray of mask m, every triangle t with (m & triangle_masks()[t]) == 0.
+    bool masked() const { return !triangle_masks_.empty(); }
     /// The mask of each triangle's geometry, index for index those of triangles(); empty
-    /// unless masked() (and for a tree of spheres only).
+    /// unless masked().
     std::span<const std::uint32_t> triangle_masks() const { return triangle_masks_; }
 
-    /// What a hit on a referenced primitive reports to the caller.
+    /// What a hit on triangles()[triangle] reports to the caller.
     struct Identity {
-        std::uint32_t prim; ///< the primitive's index in its geometry's mesh or sphere list
+        std::uint32_t prim; ///< the triangle's index in its geometry's mesh
         std::uint32_t geom; ///< its geometry's index
-        /// A triangle's: Embree's unnormalised (v1 - v0) x (v2 - v0) (geometric_normal). A
-        /// sphere's: Embree's sphere-point normal, hit point - centre.
-        Vec3 Ng;
+        Vec3 Ng;            ///< Embree's unnormalised (v1 - v0) x (v2 - v0) (geometric_normal)
     };
-    /// The ids and normal of the hit at distance t of the ray (origin, direction) on the
-    /// primitive `reference` names (a value of references()): the traversals carry it
-    /// through the leaves and map it once per final hit.
-    Identity identify(std::uint32_t reference, Point3 origin, Vec3 direction, float t) const;
+    /// The ids and normal of triangles()[triangle]: the traversals carry the tree's triangle
+    /// index through the leaves and map it once per final hit.
+    Identity identify(std::uint32_t triangle) const;
     /// The watertight mode's triangles by their vertices and plane, index for index those of
     /// triangles(); empty unless watertight().
     std::span<const WatertightTriangle> watertight_triangles() const {
@@ -179,28 +150,18 @@ class KdTree {
     /// Saved trees (kd_tree_io.hpp) write and restore every member.
     friend struct detail::KdTreeIo;
 
-    /// build(mesh) over the triangles of `mesh` and then `spheres` (all valid).
-    static KdTree build_primitives(const MeshView& mesh, AlignedVector<KdSphere> spheres,
-                                   const KdBuildOptions& options, bool watertight,
-                                   std::size_t binned_min_references);
-    /// The single-ray traversal; a hit's prim is its reference (identify()).
-    template <bool AnyHit, bool Count, bool Watertight, bool Masked, bool Spheres>
-    bool traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const;
-    /// traverse(), testing spheres iff the tree has some.
+    /// The single-ray traversal; a hit's prim is the index into triangles_ (identify()).
     template <bool AnyHit, bool Count, bool Watertight, bool Masked>
-    bool traverse_leaves(const Ray& ray, Hit& hit, TraversalStats* stats) const {
-        return has_spheres() ? traverse<AnyHit, Count, Watertight, Masked, true>(ray, hit, stats)
-                             : traverse<AnyHit, Count, Watertight, Masked, false>(ray, hit, stats);
-    }
+    bool traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const;
     /// The geometry whose triangles include concatenated triangle `prim`.
     std::uint32_t geometry_of(std::uint32_t prim) const;
     template <bool AnyHit, bool Count>
     bool traverse(const Ray& ray, Hit& hit, TraversalStats* stats) const {
         if (watertight_)
-            return masked() ? traverse_leaves<AnyHit, Count, true, true>(ray, hit, stats)
-                            : traverse_leaves<AnyHit, Count, true, false>(ray, hit, stats);
-        return masked() ? traverse_leaves<AnyHit, Count, false, true>(ray, hit, stats)
-                        : traverse_leaves<AnyHit, Count, false, false>(ray, hit, stats);
+            return masked() ? traverse<AnyHit, Count, true, true>(ray, hit, stats)
+                            : traverse<AnyHit, Count, true, false>(ray, hit, stats);
+        return masked() ? traverse<AnyHit, Count, false, true>(ray, hit, stats)
+                        : traverse<AnyHit, Count, false, false>(ray, hit, stats);
     }
 
     AlignedVector<KdNode> nodes_;
@@ -210,8 +171,6 @@ class KdTree {
     /// The first triangle (index into the concatenated meshes) of each geometry.
     AlignedVector<std::uint32_t> geometry_starts_;
     AlignedVector<std::uint32_t> triangle_masks_;
-    AlignedVector<KdSphere> spheres_;
-    bool masked_ = false;
     bool watertight_ = false;
     Box3 bounds_;
     Box3 clip_bounds_;

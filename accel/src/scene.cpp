@@ -121,18 +121,6 @@ void reject_untraceable(const MeshView& mesh) {
     }
 }
 
-/// SceneOptions::strict for a geometry's spheres: one that can never be hit is an error.
-void reject_invalid_spheres(std::span<const Sphere> spheres) {
-    for (std::size_t s = 0; s < spheres.size(); ++s) {
-        if (detail::traceable_sphere(spheres[s])) continue;
-        throw Error(ErrorCode::invalid_argument,
-                    "sphere " + std::to_string(s) +
-                        " cannot be hit: a non-finite centre, or a radius not positive or so "
-                        "large that its square overflows float (radius " +
-                        std::to_string(spheres[s].radius) + ", SceneOptions::strict)");
-    }
-}
-
 Isa choose_isa(const SceneOptions& options) {
     if (!options.isa) return selected_isa();
     require_isa(*options.isa);
@@ -194,7 +182,6 @@ Scene::Scene(std::span<const SceneGeometry> geometries, const SceneOptions& opti
         for (std::size_t g = 0; g < geometries.size(); ++g) {
             try {
                 reject_untraceable(geometries[g].mesh);
-                reject_invalid_spheres(geometries[g].spheres);
             } catch (const Error& e) {
                 if (geometries.size() == 1) throw;
                 detail::rethrow_naming_geometry(e, g);
@@ -205,7 +192,7 @@ Scene::Scene(std::span<const SceneGeometry> geometries, const SceneOptions& opti
         detail::make_scene_state(KdTree::build(geometries, options.build, options.watertight), isa);
     state->build_options = options.build;
     // Saved trees hold one mesh without a mask (Scene::save).
-    if (geometries.size() == 1 && !state->tree.masked() && geometries[0].spheres.empty())
+    if (geometries.size() == 1 && !state->tree.masked())
         state->mesh = detail::digest_mesh(geometries[0].mesh);
     state_ = std::move(state);
 }
@@ -237,9 +224,6 @@ void Scene::save(const std::filesystem::path& path) const {
                     "scene has " +
                         (geometries > 1 ? std::to_string(geometries) + " geometries"
                                         : std::string("a geometry mask")));
-    if (state_->tree.report().spheres.input > 0)
-        throw Error(ErrorCode::invalid_argument,
-                    "Scene::save: a saved tree holds one triangle mesh, this scene has spheres");
     if (!state_->mesh)
         throw Error(ErrorCode::invalid_argument,
                     "Scene::save: the empty Scene() (or a scene of no geometry) was built from no "

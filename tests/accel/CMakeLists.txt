@@ -21,4 +21,3 @@ kdpack_add_test(stream_test SOURCES stream_test.cpp LIBS kdpack::accel LABELS "a
 kdpack_add_test(stats_test SOURCES stats_test.cpp LIBS kdpack::accel LABELS "accel")
 kdpack_add_test(kd_tree_io_test SOURCES kd_tree_io_test.cpp LIBS kdpack::accel LABELS "accel")
 kdpack_add_test(geometry_test SOURCES geometry_test.cpp LIBS kdpack::accel LABELS "accel")
-kdpack_add_test(sphere_scene_test SOURCES sphere_scene_test.cpp LIBS kdpack::accel LABELS "accel")

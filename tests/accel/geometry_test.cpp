@@ -18,16 +18,12 @@
 #include "kdpack/error.hpp"
 #include "kdpack/scene.hpp"
 #include "kdpack/triangle_accel.hpp"
-#include "query_forms.hpp"
 #include "scene_test_support.hpp"
 
 namespace kdpack {
 namespace {
 
-using test::all_answers;
-using test::Answers;
 using test::BruteForce;
-using test::Expected;
 using test::TestMesh;
 
 /// Embree's normal of triangle (a, b, c) as kdpack reconstructs it from the precomputed terms.
@@ -137,7 +133,12 @@ struct ThreeMeshes {
     }
 };
 
-/// Brute force over the geometries a ray's mask admits.
+/// What brute force over the geometries a ray's mask admits says about one ray.
+struct Expected {
+    Hit hit;
+    bool any = false;
+};
+
 std::vector<Expected> brute_force(const ThreeMeshes& scene, std::span<const Ray> rays,
                                   const std::vector<SceneGeometry>& geometries, bool masked) {
     std::vector<Expected> out(rays.size());
@@ -167,26 +168,139 @@ std::vector<Ray> test_rays(std::span<const std::uint32_t> ray_masks) {
     return rays;
 }
 
-/// Every ISA, both triangle tests: every query form against brute force, a tie being another
-/// triangle of an admitted geometry hit at that t, and the hit triangle's own normal.
+/// One query form's answers: the closest hit and the occlusion of every ray.
+struct Answers {
+    std::string form;
+    std::vector<Hit> hits;
+    std::vector<bool> occluded;
+};
+
+template <int W>
+Answers packet_answers(const Scene& scene, std::span<const Ray> rays, bool group,
+                       Coherence coherence) {
+    const std::size_t packets = (rays.size() + W - 1) / W;
+    std::vector<RayPacket<W>> closest(packets), shadow(packets);
+    std::vector<HitPacket<W>> hits(packets);
+    std::vector<int> valid(packets * W, 0);
+    for (std::size_t m = 0; m < packets; ++m) {
+        clear_hits(hits[m]);
+        for (int i = 0; i < W; ++i) {
+            const std::size_t r = m * W + i;
+            set_ray(closest[m], i, r < rays.size() ? rays[r] : Ray{});
+            valid[r] = r < rays.size() ? -1 : 0;
+        }
+    }
+    shadow = closest;
+    const QueryContext context{nullptr, coherence};
+    if (group) {
+        scene.intersect<W>(std::span(closest), std::span(hits), valid, context);
+        scene.occluded<W>(std::span(shadow), valid, context);
+    } else {
+        for (std::size_t m = 0; m < packets; ++m) {
+            const std::span<const int, W> lanes(valid.data() + m * W, W);
+            scene.intersect<W>(closest[m], hits[m], lanes, context);
+            scene.occluded<W>(shadow[m], lanes, context);
+        }
+    }
+    Answers out;
+    out.form = (group ? (coherence == Coherence::coherent ? "coherent group of " : "group of ")
+                      : "packet of ") +
+               std::to_string(W);
+    for (std::size_t r = 0; r < rays.size(); ++r) {
+        const std::size_t m = r / W;
+        const int i = static_cast<int>(r % W);
+        out.hits.push_back(hits[m].prim_id[i] == kInvalidPrim ? Hit{}
+                                                              : hit_at(closest[m], hits[m], i));
+        out.occluded.push_back(shadow[m].tfar[i] == -kInfinity);
+    }
+    return out;
+}
+
+/// Every query form's answers on `scene`.
+std::vector<Answers> all_answers(const Scene& scene, std::span<const Ray> rays) {
+    std::vector<Answers> out;
+    Answers single{"single ray", {}, {}};
+    for (const Ray& ray : rays) {
+        Ray traced = ray;
+        Hit hit;
+        scene.intersect(traced, hit);
+        single.hits.push_back(hit);
+        single.occluded.push_back(scene.occluded(ray));
+    }
+    out.push_back(single);
+    for (const bool group : {false, true}) {
+        for (const Coherence c : {Coherence::coherent, Coherence::incoherent}) {
+            if (!group && c == Coherence::incoherent) continue;
+            out.push_back(packet_answers<4>(scene, rays, group, c));
+            out.push_back(packet_answers<8>(scene, rays, group, c));
+            out.push_back(packet_answers<16>(scene, rays, group, c));
+        }
+    }
+    Answers stream{"stream", std::vector<Hit>(rays.size()), {}};
+    std::vector<std::uint8_t> occluded(rays.size());
+    scene.intersect(rays, stream.hits);
+    scene.occluded(rays, occluded);
+    for (const std::uint8_t o : occluded)
+        stream.occluded.push_back(o != 0);
+    out.push_back(stream);
+    return out;
+}
+
+/// Checks every answer against brute force: the same occlusion, hit or miss, t within the
+/// traversal tests' tolerance, and the same (geom, prim) or another triangle of an admitted
+/// geometry hit at that t; and the hit triangle's own normal. Returns the number of hits.
+std::size_t expect_brute_force(const ThreeMeshes& meshes, const std::vector<SceneGeometry>& list,
+                               bool masked, std::span<const Ray> rays,
+                               const std::vector<Expected>& expected, const Answers& answers,
+                               const std::string& label) {
+    std::size_t failures = 0, hits = 0;
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+        const Hit& got = answers.hits[i];
+        const Hit& want = expected[i].hit;
+        bool ok = answers.occluded[i] == expected[i].any && got.valid() == want.valid();
+        if (ok && got.valid()) {
+            ++hits;
+            const float tol = 1e-5f * (std::fabs(want.t) + 1e-3f);
+            ok = std::fabs(got.t - want.t) <= tol && got.geom < list.size() &&
+                 (!masked || (rays[i].mask & list[got.geom].mask) != 0);
+            if (ok && (got.geom != want.geom || got.prim != want.prim)) {
+                const PrecomputedTriangle* own = meshes.brute[got.geom].find(got.prim);
+                Hit own_hit;
+                ok = own != nullptr && intersect(*own, rays[i], own_hit) &&
+                     std::fabs(own_hit.t - got.t) <= tol;
+            }
+            ok = ok && got.Ng == meshes.normal(got.geom, got.prim);
+        }
+        if (!ok && failures++ < 5)
+            ADD_FAILURE() << label << ", " << answers.form << ", ray " << i << ": got t=" << got.t
+                          << " geom=" << got.geom << " prim=" << got.prim << " Ng=(" << got.Ng.x
+                          << "," << got.Ng.y << "," << got.Ng.z
+                          << ") occluded=" << answers.occluded[i] << "; brute force t=" << want.t
+                          << " geom=" << want.geom << " prim=" << want.prim
+                          << " any=" << expected[i].any;
+    }
+    EXPECT_EQ(failures, 0u) << label << ", " << answers.form;
+    return hits;
+}
+
+/// Every ISA, both triangle tests: every query form against brute force.
 void expect_all_forms(const ThreeMeshes& meshes, const std::vector<SceneGeometry>& list,
                       bool masked, std::span<const Ray> rays, const std::string& label) {
     const std::vector<Expected> expected = brute_force(meshes, rays, list, masked);
-    const auto hit_near = [&](const Ray& ray, const Hit& got, float tol) {
-        const PrecomputedTriangle* own = meshes.brute[got.geom].find(got.prim);
-        Hit own_hit;
-        return own != nullptr && intersect(*own, ray, own_hit) &&
-               std::fabs(own_hit.t - got.t) <= tol;
-    };
-    const auto normal_ok = [&](const Ray&, const Hit& got) {
-        return got.Ng == meshes.normal(got.geom, got.prim);
-    };
-    test::for_every_form(list, rays, label, [&](const Answers& answers, const std::string& where) {
-        EXPECT_GT(test::expect_brute_force(list, masked, rays, expected, answers, where, hit_near,
-                                           normal_ok),
-                  rays.size() / 8)
-            << where << ", " << answers.form;
-    });
+    for (const Isa isa : test::runnable_isas()) {
+        for (const bool watertight : {false, true}) {
+            SceneOptions options;
+            options.isa = isa;
+            options.watertight = watertight;
+            const Scene scene(list, options);
+            const std::string where = label + ", " + std::string(isa_name(isa)) +
+                                      (watertight ? ", watertight" : ", projection");
+            for (const Answers& answers : all_answers(scene, rays))
+                EXPECT_GT(expect_brute_force(meshes, list, masked, rays, expected, answers, where),
+                          rays.size() / 8)
+                    << where << ", " << answers.form;
+        }
+    }
 }
 
 TEST(SceneGeometries, EveryQueryReportsGeometryPrimitiveAndNormal) {

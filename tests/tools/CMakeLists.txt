@@ -15,8 +15,6 @@ kdpack_add_test(embree_ray_test SOURCES embree_ray_test.cpp LIBS kdpack::tools
 if(KDPACK_WITH_EMBREE)
   kdpack_add_test(embree_scene_test SOURCES embree_scene_test.cpp LIBS kdpack::tools
                   LABELS "tools;fast")
-  kdpack_add_test(embree_spheres_test SOURCES embree_spheres_test.cpp LIBS kdpack::tools
-                  LABELS "tools;fast")
 endif()
 kdpack_add_test(parallel_test SOURCES parallel_test.cpp LIBS kdpack::tools
                 LABELS "tools;fast;concurrency")

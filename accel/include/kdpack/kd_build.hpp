@@ -69,24 +69,17 @@ std::size_t kd_machine_memory_bytes();
 
 /// What a build did and what the tree looks like. Depths count edges from the root (a tree
 /// that is a single leaf has depth 0).
-/// The spheres of a build: given, kept, and left out because no ray can hit them (a NaN/Inf
-/// centre or radius, a radius <= 0, or a radius whose square or box overflows float).
-struct SphereReport {
-    std::size_t input = 0, kept = 0, invalid = 0;
-};
-
 struct KdBuildReport {
-    PrecomputeReport triangles;   ///< input / kept / rejected triangles (degenerate ones)
-    SphereReport spheres;         ///< input / kept / invalid spheres
-    double build_seconds = 0.0;   ///< wall time of KdTree::build, validation included
-    int max_depth_limit = 0;      ///< the depth limit used (options.max_depth or automatic)
-    std::size_t nodes = 0;        ///< inner nodes + leaves
-    std::size_t leaves = 0;       ///< all leaves
-    std::size_t empty_leaves = 0; ///< leaves without triangles
-    int max_depth = 0;            ///< deepest leaf
-    double avg_leaf_depth = 0.0;  ///< mean depth over all leaves
-    std::size_t references = 0;   ///< primitive (triangle and sphere) references over the leaves
-    double references_per_triangle = 0.0; ///< references / kept primitives
+    PrecomputeReport triangles;           ///< input / kept / rejected triangles (degenerate ones)
+    double build_seconds = 0.0;           ///< wall time of KdTree::build, validation included
+    int max_depth_limit = 0;              ///< the depth limit used (options.max_depth or automatic)
+    std::size_t nodes = 0;                ///< inner nodes + leaves
+    std::size_t leaves = 0;               ///< all leaves
+    std::size_t empty_leaves = 0;         ///< leaves without triangles
+    int max_depth = 0;                    ///< deepest leaf
+    double avg_leaf_depth = 0.0;          ///< mean depth over all leaves
+    std::size_t references = 0;           ///< triangle references summed over the leaves
+    double references_per_triangle = 0.0; ///< references / kept triangles
     double triangles_per_leaf = 0.0;      ///< references / non-empty leaves
     /// SAH cost of the whole tree: sum over inner nodes of K_T * SA(node)/SA(root) plus sum
     /// over leaves of K_I * N(leaf) * SA(leaf)/SA(root).
@@ -97,10 +90,9 @@ struct KdBuildReport {
     /// bytes of the watertight mode's triangles, vertices and plane (56 each; 0 unless the tree
     /// was built with it)
     std::size_t watertight_bytes = 0;
-    std::size_t sphere_bytes = 0; ///< bytes of the spheres (32 each)
-    /// node_bytes + triangle_bytes + reference_bytes + watertight_bytes + sphere_bytes
+    /// node_bytes + triangle_bytes + reference_bytes + watertight_bytes
     std::size_t bytes = 0;
-    double bytes_per_triangle = 0.0; ///< bytes / kept primitives (0 for an empty tree)
+    double bytes_per_triangle = 0.0; ///< bytes / kept triangles (0 for an empty tree)
 };
 
 } // namespace kdpack

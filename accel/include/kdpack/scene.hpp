@@ -25,25 +25,17 @@
 #include "kdpack/packet.hpp"
 #include "kdpack/query.hpp"
 #include "kdpack/ray.hpp"
-#include "kdpack/sphere.hpp"
 
 namespace kdpack {
 
-/// One geometry of a Scene: a triangle mesh (Embree's triangle geometry) or a set of spheres
-/// (Embree's RTC_GEOMETRY_TYPE_SPHERE_POINT), never both. A hit on it reports its index in
-/// the Scene's geometry list as geom_id and the triangle's index in `mesh` or the sphere's in
-/// `spheres` as prim_id (docs/api.md, "Geometries").
+/// One triangle mesh of a Scene, Embree's triangle geometry: a hit on it reports its index in
+/// the Scene's geometry list as geom_id and the triangle's index in `mesh` as prim_id.
 struct SceneGeometry {
     MeshView mesh;
-    /// Embree's geometry mask: a ray skips this geometry when (ray mask & mask) == 0 (so mask
-    /// 0 is a geometry no ray hits). While every geometry of a Scene keeps the default, ray
-    /// masks are not read at all (docs/api.md, "Geometries").
+    /// Embree's geometry mask: a ray skips this geometry when (ray mask & mask) == 0. While
+    /// every geometry of a Scene keeps the default, ray masks are not read at all (docs/api.md,
+    /// "Geometries").
     std::uint32_t mask = 0xffffffffu;
-    /// Spheres {centre x, y, z, radius}, Embree's sphere-point float4 layout; `mesh` must then
-    /// be empty. A hit reports u = v = 0 and Ng = hit point - centre (Embree's, unnormalised).
-    /// A sphere with a NaN/Inf centre or radius or a radius <= 0 can never be hit: skipped and
-    /// counted in report().spheres.invalid (an error with SceneOptions::strict).
-    std::span<const Sphere> spheres = {};
 };
 
 /// How to build a Scene.

@@ -40,10 +40,7 @@
 // caller's prim_id, geom_id and Ng are written once per hit lane at the end (complete_hits).
 // In a masked tree (KdTree::masked, the Masked parameter, chosen with the triangle type) a
 // triangle is tested only on the lanes whose ray mask shares a bit with its geometry's mask;
-// an unmasked tree's loop has no mask test at all. In a tree with spheres (KdTree::has_spheres,
-// the Spheres parameter) a reference at or above kSphereReference is tested with the packet
-// sphere-surface kernel (simd/sphere_kernels.hpp); a tree of triangles only compiles to the
-// loop without that compare.
+// an unmasked tree's loop has no mask test at all.
 //
 // Include only from a translation unit compiled with the arch's flags (the per-ISA TUs generated
 // from traversal_isa.cpp.in).
@@ -63,7 +60,6 @@
 #include "simd/packet.hpp"
 #include "simd/shims.hpp"
 #include "simd/slab_kernels.hpp"
-#include "simd/sphere_kernels.hpp"
 #include "simd/triangle_kernels.hpp"
 #include "simd/triangle_watertight_kernels.hpp"
 #include "traversal/frustum_cull.hpp"
@@ -150,9 +146,8 @@ template <class Arch>
 /// occluded lanes (hits[g].t bounds the distance: pass HitPacket::none()). `scale` is
 /// KdTree::coordinate_scale(). Count = true adds the work to `counters` (a step of the G
 /// packets counts once, its active lanes over all of them).
-template <bool AnyHit, bool Count, int G, bool Masked, bool Spheres, class Arch, class Triangle>
+template <bool AnyHit, bool Count, int G, bool Masked, class Arch, class Triangle>
 void traverse_kd_packets(std::span<const KdNode> nodes, std::span<const Triangle> triangles,
-                         std::span<const KdSphere> spheres,
                          std::span<const std::uint32_t> references,
                          std::span<const std::uint32_t> masks, const Box3& bounds, float scale,
                          const RayPacket<Arch>* rays, std::uint32_t octant, HitPacket<Arch>* hits,
@@ -281,40 +276,8 @@ void traverse_kd_packets(std::span<const KdNode> nodes, std::span<const Triangle
         return to_far ? kept_in_branch(far) : near;
     };
 
-    // One primitive of geometry mask `mask` against every packet with active lanes:
-    // test(g, lanes) is its test on packet g, returning the lanes hit. Returns false when an
-    // any-hit walk has no active lane left.
-    const auto visit_primitive = [&](std::uint32_t mask, const auto& test)
-        __attribute__((always_inline)) {
-        bool any_active = false;
-        for (int g = 0; g < G; ++g) {
-            Mask<Arch> lanes = active[g];
-            if constexpr (Masked)
-                lanes = lanes & xsimd::bool_cast(
-                                    (rays[g].mask & Ints<Arch>(static_cast<std::int32_t>(mask))) !=
-                                    Ints<Arch>(0));
-            if (xsimd::none(lanes)) {
-                if constexpr (AnyHit && Masked) any_active = any_active || xsimd::any(active[g]);
-                continue;
-            }
-            if constexpr (Count) {
-                ++counters.triangle_tests;
-                counters.lane_triangle_tests += std::popcount(to_bitmask(lanes));
-            }
-            const Mask<Arch> hit = test(g, lanes);
-            found[g] = found[g] | hit;
-            if constexpr (AnyHit) {
-                alive[g] = and_not(alive[g], hit);
-                active[g] = and_not(active[g], hit);
-                any_active = any_active || xsimd::any(active[g]);
-            }
-        }
-        return !AnyHit || any_active;
-    };
-
     // A leaf: every referenced triangle against every packet with active lanes, in storage
-    // order (grouped by projection axis, so the projection's row choice is predictable), then
-    // its spheres.
+    // order (grouped by projection axis, so the projection's row choice is predictable).
     const auto visit_leaf = [&](const KdNode& node) __attribute__((always_inline)) {
         count_visit(counters.leaves);
         const std::uint32_t end = node.first_reference() + node.reference_count();
@@ -329,31 +292,44 @@ void traverse_kd_packets(std::span<const KdNode> nodes, std::span<const Triangle
         }
         for (std::uint32_t r = node.first_reference(); r < end; ++r) {
             const std::uint32_t index = references[r];
-            if constexpr (Spheres)
-                if (index >= kSphereReference) {
-                    const KdSphere& sphere = spheres[index - kSphereReference];
-                    const auto test = [&](int g, Mask<Arch> lanes) __attribute__((always_inline)) {
-                        return intersect_sphere_surface<AnyHit>(rays[g], lanes, sphere.sphere,
-                                                                hits[g], index);
-                    };
-                    if (!visit_primitive(sphere.mask, test)) break;
-                    continue;
-                }
             const Triangle& triangle = triangles[index];
             if constexpr (kCull)
                 if (cull && frustum_misses(frustum, triangle.terms)) {
                     if constexpr (Count) ++counters.culled_triangles;
                     continue;
                 }
-            const auto test = [&](int g, Mask<Arch> lanes) __attribute__((always_inline)) {
+            bool any_active = false;
+            for (int g = 0; g < G; ++g) {
+                Mask<Arch> lanes = active[g];
+                if constexpr (Masked)
+                    lanes = lanes &
+                            xsimd::bool_cast((rays[g].mask & Ints<Arch>(static_cast<std::int32_t>(
+                                                                 masks[index]))) != Ints<Arch>(0));
+                if (xsimd::none(lanes)) {
+                    if constexpr (AnyHit && Masked)
+                        any_active = any_active || xsimd::any(active[g]);
+                    continue;
+                }
+                if constexpr (Count) {
+                    ++counters.triangle_tests;
+                    counters.lane_triangle_tests += std::popcount(to_bitmask(lanes));
+                }
+                Mask<Arch> hit;
                 if constexpr (kWatertight)
-                    return intersect_watertight_triangle<AnyHit>(sheared[g], lanes, triangle,
-                                                                 hits[g], index);
+                    hit = intersect_watertight_triangle<AnyHit>(sheared[g], lanes, triangle,
+                                                                hits[g], index);
                 else
-                    return intersect_triangle<AnyHit>(rays[g], lanes, triangle.terms, hits[g],
-                                                      index);
-            };
-            if (!visit_primitive(Masked ? masks[index] : 0u, test)) break;
+                    hit =
+                        intersect_triangle<AnyHit>(rays[g], lanes, triangle.terms, hits[g], index);
+                found[g] = found[g] | hit;
+                if constexpr (AnyHit) {
+                    alive[g] = and_not(alive[g], hit);
+                    active[g] = and_not(active[g], hit);
+                    any_active = any_active || xsimd::any(active[g]);
+                }
+            }
+            if constexpr (AnyHit)
+                if (!any_active) break;
         }
     };
 
@@ -398,56 +374,38 @@ void traverse_kd_packets(std::span<const KdNode> nodes, std::span<const Triangle
     }
 }
 
-/// traverse_kd_packets from the root over the triangles of the tree's mode (their vertices
-/// in the watertight mode, their precomputed terms otherwise) and its spheres.
-template <bool AnyHit, bool Count, int G, bool Masked, bool Spheres, class Arch>
-void traverse_tree_primitives(const KdTree& tree, const RayPacket<Arch>* rays, std::uint32_t octant,
-                              HitPacket<Arch>* hits, Mask<Arch>* found, TraversalStats& counters) {
+/// traverse_kd_packets from the root over the triangles of the tree's mode: their vertices
+/// in the watertight mode, their precomputed terms otherwise.
+template <bool AnyHit, bool Count, int G, bool Masked, class Arch>
+void traverse_tree_triangles(const KdTree& tree, const RayPacket<Arch>* rays, std::uint32_t octant,
+                             HitPacket<Arch>* hits, Mask<Arch>* found, TraversalStats& counters) {
     if (tree.watertight())
-        traverse_kd_packets<AnyHit, Count, G, Masked, Spheres>(
-            tree.nodes(), tree.watertight_triangles(), tree.spheres(), tree.references(),
-            tree.triangle_masks(), tree.clip_bounds(), tree.coordinate_scale(), rays, octant, hits,
-            found, counters);
+        traverse_kd_packets<AnyHit, Count, G, Masked>(
+            tree.nodes(), tree.watertight_triangles(), tree.references(), tree.triangle_masks(),
+            tree.clip_bounds(), tree.coordinate_scale(), rays, octant, hits, found, counters);
     else
-        traverse_kd_packets<AnyHit, Count, G, Masked, Spheres>(
-            tree.nodes(), tree.triangles(), tree.spheres(), tree.references(),
-            tree.triangle_masks(), tree.clip_bounds(), tree.coordinate_scale(), rays, octant, hits,
-            found, counters);
+        traverse_kd_packets<AnyHit, Count, G, Masked>(
+            tree.nodes(), tree.triangles(), tree.references(), tree.triangle_masks(),
+            tree.clip_bounds(), tree.coordinate_scale(), rays, octant, hits, found, counters);
 }
 
-/// traverse_tree_primitives, masked iff the tree is (KdTree::masked), testing spheres iff it
-/// has some (KdTree::has_spheres).
+/// traverse_tree_triangles, masked iff the tree is (KdTree::masked).
 template <bool AnyHit, bool Count, int G, class Arch>
 void traverse_kd_tree(const KdTree& tree, const RayPacket<Arch>* rays, std::uint32_t octant,
                       HitPacket<Arch>* hits, Mask<Arch>* found, TraversalStats& counters) {
-    const bool masked = tree.masked();
-    if (tree.has_spheres()) {
-        if (masked)
-            traverse_tree_primitives<AnyHit, Count, G, true, true>(tree, rays, octant, hits, found,
-                                                                   counters);
-        else
-            traverse_tree_primitives<AnyHit, Count, G, false, true>(tree, rays, octant, hits, found,
-                                                                    counters);
-    } else if (masked) {
-        traverse_tree_primitives<AnyHit, Count, G, true, false>(tree, rays, octant, hits, found,
-                                                                counters);
-    } else {
-        traverse_tree_primitives<AnyHit, Count, G, false, false>(tree, rays, octant, hits, found,
-                                                                 counters);
-    }
+    if (tree.masked())
+        traverse_tree_triangles<AnyHit, Count, G, true>(tree, rays, octant, hits, found, counters);
+    else
+        traverse_tree_triangles<AnyHit, Count, G, false>(tree, rays, octant, hits, found, counters);
 }
 
-/// Turns the tree reference in prim_id of the hit lanes `lanes` of a memory packet into the
-/// caller's prim_id, geom_id and Ng (KdTree::identify; a lane's tfar is its hit distance):
-/// once per final hit, off the loop.
+/// Turns the tree triangle index in prim_id of the hit lanes `lanes` of a memory packet into
+/// the caller's prim_id, geom_id and Ng (KdTree::identify): once per final hit, off the loop.
 template <int W>
-void complete_hits(const KdTree& tree, const kdpack::RayPacket<W>& rays, kdpack::HitPacket<W>& hits,
-                   std::uint32_t lanes) {
+void complete_hits(const KdTree& tree, kdpack::HitPacket<W>& hits, std::uint32_t lanes) {
     for (; lanes != 0; lanes &= lanes - 1) {
         const int i = std::countr_zero(lanes);
-        const KdTree::Identity id =
-            tree.identify(hits.prim_id[i], {rays.org_x[i], rays.org_y[i], rays.org_z[i]},
-                          {rays.dir_x[i], rays.dir_y[i], rays.dir_z[i]}, rays.tfar[i]);
+        const KdTree::Identity id = tree.identify(hits.prim_id[i]);
         hits.prim_id[i] = id.prim;
         hits.geom_id[i] = id.geom;
         hits.Ng_x[i] = id.Ng.x;
@@ -511,7 +469,7 @@ std::uint32_t trace_memory_packet(const KdTree& tree, kdpack::RayPacket<W>& rays
                                   TraversalStats* stats) {
     constexpr int N = kWidthOf<Arch>;
     static_assert(W % N == 0, "the memory packet is a whole number of register packets");
-    if (tree.empty()) return 0;
+    if (tree.triangles().empty()) return 0;
     std::uint32_t result = 0;
     for (int first = 0; first < W; first += N) {
         if (((valid >> first) & first_lanes(N)) == 0) continue;
@@ -526,7 +484,7 @@ std::uint32_t trace_memory_packet(const KdTree& tree, kdpack::RayPacket<W>& rays
         if constexpr (!AnyHit) store_hits(h, found, rays, *hits, first);
         result |= to_bitmask(found) << first;
     }
-    if constexpr (!AnyHit) complete_hits(tree, rays, *hits, result);
+    if constexpr (!AnyHit) complete_hits(tree, *hits, result);
     return result;
 }
 
@@ -547,7 +505,7 @@ void trace_memory_group(const KdTree& tree, kdpack::RayPacket<W>* rays, kdpack::
     static_assert(W % N == 0 && kGroupRays % W == 0);
     for (int m = 0; m < count; ++m)
         result[m] = 0;
-    if (tree.empty()) return;
+    if (tree.triangles().empty()) return;
     RayPacket<Arch> r[G];
     HitPacket<Arch> h[G];
     Mask<Arch> found[G];
@@ -600,7 +558,7 @@ void trace_memory_group(const KdTree& tree, kdpack::RayPacket<W>* rays, kdpack::
     }
     if constexpr (!AnyHit)
         for (int m = 0; m < count; ++m)
-            complete_hits(tree, rays[m], hits[m], result[m]);
+            complete_hits(tree, hits[m], result[m]);
 }
 
 } // namespace kdpack::simd

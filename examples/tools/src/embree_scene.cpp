@@ -185,18 +185,6 @@ EmbreeScene::EmbreeScene(EmbreeDevice& device, std::span<const SceneGeometry> ge
     for (std::size_t g = 0; g < geometries.size(); ++g) {
         const MeshView& mesh = geometries[g].mesh;
         const std::string which = "EmbreeScene: geometry " + std::to_string(g) + ": ";
-        const std::span<const Sphere> spheres = geometries[g].spheres;
-        if (!spheres.empty()) {
-            if (!mesh.positions.empty() || !mesh.indices.empty())
-                throw Error(ErrorCode::invalid_argument, which + "has both a mesh and spheres");
-            // Embree's sphere points: one float4 (x, y, z, radius) per sphere.
-            positions_.emplace_back();
-            for (const Sphere& s : spheres)
-                positions_.back().insert(positions_.back().end(),
-                                         {s.center.x, s.center.y, s.center.z, s.radius});
-            indices_.emplace_back();
-            continue;
-        }
         if (mesh.positions.size() % 3 != 0 || mesh.indices.size() % 3 != 0)
             throw Error(ErrorCode::invalid_mesh, which + "buffer length not a multiple of 3");
         const std::size_t vertices = mesh.vertex_count();
@@ -222,21 +210,13 @@ EmbreeScene::EmbreeScene(EmbreeDevice& device, std::span<const SceneGeometry> ge
     rtcSetSceneBuildQuality(scene_, kQualities[static_cast<int>(quality)]);
 
     for (std::size_t g = 0; g < geometries.size(); ++g) {
-        const std::size_t spheres = geometries[g].spheres.size();
-        RTCGeometry geometry =
-            rtcNewGeometry(device.handle(), spheres > 0 ? RTC_GEOMETRY_TYPE_SPHERE_POINT
-                                                        : RTC_GEOMETRY_TYPE_TRIANGLE);
-        if (spheres > 0) {
-            rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4,
-                                       positions_[g].data(), 0, 4 * sizeof(float), spheres);
-        } else {
-            rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                       positions_[g].data(), 0, 3 * sizeof(float),
-                                       geometries[g].mesh.vertex_count());
-            rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                       indices_[g].data(), 0, 3 * sizeof(std::uint32_t),
-                                       geometries[g].mesh.triangle_count());
-        }
+        RTCGeometry geometry = rtcNewGeometry(device.handle(), RTC_GEOMETRY_TYPE_TRIANGLE);
+        rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                   positions_[g].data(), 0, 3 * sizeof(float),
+                                   geometries[g].mesh.vertex_count());
+        rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                   indices_[g].data(), 0, 3 * sizeof(std::uint32_t),
+                                   geometries[g].mesh.triangle_count());
         rtcSetGeometryMask(geometry, geometries[g].mask);
         rtcCommitGeometry(geometry);
         rtcAttachGeometryByID(scene_, geometry, static_cast<unsigned>(g));

@@ -26,18 +26,20 @@ struct Sphere {
     float radius;
 };
 
-/// Both roots t0 <= t1 of |O + tD - C| = r on the whole line (no window): the interval
-/// [t0, t1], empty() when there is no real root. A tangent ray gives [t, t]. Defined misses
-/// (empty) for: a zero or denormal direction (|D|^2 < FLT_MIN), any NaN/Inf in the origin,
-/// direction, centre or radius, a radius <= 0, and roots that overflow to infinity.
-inline Interval sphere_roots(const Sphere& sphere, Point3 origin, Vec3 d) {
-    if (!is_finite(origin) || !is_finite(d) || !is_finite(sphere.center) ||
+/// Convex contract: the root interval [t0, t1] of |O + tD - C| = r intersected with
+/// [ray.tmin, ray.tmax]; empty() when no real root or no overlap. Origin inside => enter = tmin.
+/// A tangent ray gives the one-point interval [t, t]. Defined misses (empty) for: a zero or
+/// denormal direction (|D|^2 < FLT_MIN), any NaN/Inf in the ray origin, direction, centre or
+/// radius, a radius <= 0, a NaN tmin/tmax, and roots that overflow to infinity.
+inline Interval intersect(const Sphere& sphere, const Ray& ray) {
+    const Vec3 d = ray.direction;
+    if (!is_finite(ray.origin) || !is_finite(d) || !is_finite(sphere.center) ||
         !is_finite(sphere.radius) || !(sphere.radius > 0.0f))
         return {};
     const float a = dot(d, d);
     if (!(a >= FLT_MIN)) return {}; // zero/denormal direction; also guards the divisions by a
 
-    const Vec3 f = origin - sphere.center;
+    const Vec3 f = ray.origin - sphere.center;
     const float half_b = dot(f, d); // b / 2 of a t^2 + b t + c
     const float r2 = sphere.radius * sphere.radius;
     // f - (f.d / d.d) d is the centre-to-line offset, perpendicular to d: its length is small
@@ -54,34 +56,13 @@ inline Interval sphere_roots(const Sphere& sphere, Point3 origin, Vec3 d) {
     float t1 = q != 0.0f ? c / q : t0;
     if (t0 > t1) std::swap(t0, t1);
     if (!is_finite(t0) || !is_finite(t1)) return {};
-    return {t0, t1};
-}
 
-/// Convex contract: sphere_roots() intersected with [ray.tmin, ray.tmax]; empty() when no
-/// real root or no overlap. Origin inside => enter = tmin. A tangent ray gives the one-point
-/// interval [t, t]. Defined misses (empty): those of sphere_roots() and a NaN tmin/tmax.
-inline Interval intersect(const Sphere& sphere, const Ray& ray) {
-    const Interval roots = sphere_roots(sphere, ray.origin, ray.direction);
-    if (roots.empty()) return {};
     // Written as selects, not std::max/min, so a NaN tmin/tmax propagates into the bound and
     // makes the interval empty instead of being silently ignored.
-    const float enter = roots.enter > ray.tmin ? roots.enter : ray.tmin;
-    const float exit = roots.exit < ray.tmax ? roots.exit : ray.tmax;
+    const float enter = t0 > ray.tmin ? t0 : ray.tmin;
+    const float exit = t1 < ray.tmax ? t1 : ray.tmax;
     if (!(enter <= exit)) return {};
     return {enter, exit};
-}
-
-/// Surface contract (Embree's sphere point): the first root of sphere_roots() inside
-/// [ray.tmin, ray.tmax], t0 if it lies there and else t1 (a ray starting inside hits the far
-/// side), or +inf when neither does (and for every defined miss of sphere_roots()). A ray
-/// leaving the surface may report the root at its own origin, within rounding of t = 0:
-/// start such rays with tmin > 0 (docs/numerics.md, "Spheres in scenes").
-inline float first_surface_hit(const Sphere& sphere, const Ray& ray) {
-    const Interval roots = sphere_roots(sphere, ray.origin, ray.direction);
-    if (roots.empty()) return kInfinity;
-    const float t = roots.enter >= ray.tmin ? roots.enter : roots.exit;
-    if (!(t >= ray.tmin && t <= ray.tmax)) return kInfinity;
-    return t;
 }
 
 /// Unit outward normal at `p`, normalize(p - center). Meant for points on the surface (e.g.

@@ -1,11 +1,10 @@
-// Packet ray-sphere tests: the SIMD forms of sphere_roots, intersect(const Sphere&, const Ray&)
-// and first_surface_hit in kdpack/sphere.hpp (Haines, Guenther, Akenine-Moeller, "Precision
-// Improvements for Ray/Sphere Intersection", Ray Tracing Gems 2019), operation for operation,
-// so that with -ffp-contract=off on both sides the results are bit-identical.
+// Packet ray-sphere test: the SIMD form of kdpack::intersect(const Sphere&, const Ray&) in
+// kdpack/sphere.hpp (Haines, Guenther, Akenine-Moeller, "Precision Improvements for Ray/Sphere
+// Intersection", Ray Tracing Gems 2019), operation for operation, so that with
+// -ffp-contract=off on both sides the intervals are bit-identical.
 #pragma once
 
 #include <cfloat>
-#include <cstdint>
 
 #include "kdpack/sphere.hpp"
 #include "simd/packet.hpp"
@@ -13,16 +12,17 @@
 
 namespace kdpack::simd {
 
-/// The lanes of `lanes` whose line meets `sphere` (sphere_roots in kdpack/sphere.hpp): lo and
-/// hi receive the roots t0 <= t1 there; other lanes' values are unspecified. Every defined
-/// miss of the scalar roots (non-finite input, |D|^2 < FLT_MIN, no real root, overflowing
-/// roots) drops the lane.
+/// The lanes of `lanes` whose ray meets `sphere` within [tmin, tmax]; enter/exit receive the
+/// interval there and Interval{} = [+inf, -inf] elsewhere (including every defined miss of
+/// the scalar test: non-finite input, |D|^2 < FLT_MIN, no real root, overflowing roots).
 template <class Arch>
-[[gnu::always_inline]] inline Mask<Arch> sphere_roots(const RayPacket<Arch>& rays, Mask<Arch> lanes,
-                                                      const Sphere& sphere, Floats<Arch>& lo,
-                                                      Floats<Arch>& hi) {
+[[gnu::always_inline]] inline Mask<Arch> intersect_sphere(const RayPacket<Arch>& rays,
+                                                          Mask<Arch> lanes, const Sphere& sphere,
+                                                          Floats<Arch>& enter, Floats<Arch>& exit) {
     using F = Floats<Arch>;
-    const F max_finite(FLT_MAX);
+    const F inf(kInfinity), minus_inf(-kInfinity), max_finite(FLT_MAX);
+    enter = inf;
+    exit = minus_inf;
     if (!is_finite(sphere.center) || !is_finite(sphere.radius) || !(sphere.radius > 0.0f))
         return no_lanes<Arch>();
     for (int a = 0; a < 3; ++a)
@@ -49,52 +49,14 @@ template <class Arch>
     const F t0 = q / a;
     const F t1 = xsimd::select(q != F(0.0f), c / q, t0);
     const Mask<Arch> swap = t0 > t1;
-    lo = xsimd::select(swap, t1, t0);
-    hi = xsimd::select(swap, t0, t1);
+    const F lo = xsimd::select(swap, t1, t0), hi = xsimd::select(swap, t0, t1);
     narrow(lanes, (xsimd::abs(lo) <= max_finite) & (xsimd::abs(hi) <= max_finite));
-    return lanes;
-}
-
-/// The lanes of `lanes` whose ray meets `sphere` within [tmin, tmax]; enter/exit receive the
-/// interval there and Interval{} = [+inf, -inf] elsewhere (including every defined miss of
-/// the scalar test: non-finite input, |D|^2 < FLT_MIN, no real root, overflowing roots).
-template <class Arch>
-[[gnu::always_inline]] inline Mask<Arch> intersect_sphere(const RayPacket<Arch>& rays,
-                                                          Mask<Arch> lanes, const Sphere& sphere,
-                                                          Floats<Arch>& enter, Floats<Arch>& exit) {
-    using F = Floats<Arch>;
-    const F inf(kInfinity), minus_inf(-kInfinity);
-    enter = inf;
-    exit = minus_inf;
-    F lo, hi;
-    lanes = sphere_roots(rays, lanes, sphere, lo, hi);
-    if (xsimd::none(lanes)) return lanes;
     // Selects, as in the scalar code, so a NaN tmin/tmax makes the interval empty.
     const F e = xsimd::select(lo > rays.tmin, lo, rays.tmin);
     const F x = xsimd::select(hi < rays.tmax, hi, rays.tmax);
     narrow(lanes, e <= x);
     enter = xsimd::select(lanes, e, inf);
     exit = xsimd::select(lanes, x, minus_inf);
-    return lanes;
-}
-
-/// Packet x one sphere, the surface contract of first_surface_hit (kdpack/sphere.hpp) lane by
-/// lane. Closest hit: in the lanes of `lanes` whose first root in [tmin, tmax] lies strictly
-/// before hits.t, sets t to it, u = v = 0 and prim = `id`; returns those lanes. AnyHit:
-/// returns the lanes with such a root before hits.t and writes nothing.
-template <bool AnyHit, class Arch>
-[[gnu::always_inline]] inline Mask<Arch>
-intersect_sphere_surface(const RayPacket<Arch>& rays, Mask<Arch> lanes, const Sphere& sphere,
-                         HitPacket<Arch>& hits, std::uint32_t id) {
-    using F = Floats<Arch>;
-    F lo, hi;
-    lanes = sphere_roots(rays, lanes, sphere, lo, hi);
-    if (xsimd::none(lanes)) return lanes;
-    const F t = xsimd::select(lo >= rays.tmin, lo, hi);
-    narrow(lanes, (t >= rays.tmin) & (t <= rays.tmax) & (t < hits.t));
-    if constexpr (!AnyHit)
-        if (xsimd::any(lanes))
-            hits.update(lanes, t, F(0.0f), F(0.0f), Ints<Arch>(static_cast<std::int32_t>(id)));
     return lanes;
 }
 

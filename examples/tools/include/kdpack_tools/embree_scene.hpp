@@ -68,8 +68,7 @@ enum class Coherence { coherent, incoherent };
 const char* name(EmbreeQuality quality);
 const char* name(EmbreeFlags flags);
 
-/// Triangle geometries built from MeshViews and sphere geometries from sphere lists
-/// (RTC_GEOMETRY_TYPE_SPHERE_POINT), geometry g of the list attached as geomID g with
+/// Triangle geometries built from MeshViews, geometry g of the list attached as geomID g with
 /// its mask (kdpack::Scene's numbering, so the two report the same geom_id). The scene keeps
 /// its own copies of positions (padded by one float: Embree loads vertices 16 bytes at a
 /// time) and indices, so the caller's meshes may go away. Queries are const and thread-safe;
@@ -82,9 +81,8 @@ class EmbreeScene {
     EmbreeScene(EmbreeDevice& device, const MeshView& mesh,
                 EmbreeQuality quality = EmbreeQuality::high, EmbreeFlags flags = EmbreeFlags::fast);
     /// The geometries of `geometries`, in order. Throws kdpack::Error (invalid_mesh, naming the
-    /// geometry) for a buffer length not a multiple of 3 or an index out of range,
-    /// invalid_argument for a geometry with both a mesh and spheres, and for an error Embree
-    /// reports.
+    /// geometry) for a buffer length not a multiple of 3 or an index out of range, and for an
+    /// error Embree reports.
     EmbreeScene(EmbreeDevice& device, std::span<const SceneGeometry> geometries,
                 EmbreeQuality quality = EmbreeQuality::high, EmbreeFlags flags = EmbreeFlags::fast);
     ~EmbreeScene();
@@ -133,8 +131,7 @@ class EmbreeScene {
 
   private:
     RTCScene scene_ = nullptr;
-    /// Per geometry: 3 floats per vertex + 1 float of padding, and 3 indices per triangle; or
-    /// for spheres 4 floats (centre, radius) per sphere and no index.
+    /// Per geometry: 3 floats per vertex + 1 float of padding, and 3 indices per triangle.
     std::vector<std::vector<float>> positions_;
     std::vector<std::vector<std::uint32_t>> indices_;
     double build_ms_ = 0.0;
